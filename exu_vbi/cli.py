@@ -1,0 +1,191 @@
+"""Command line: ``exu-vbi run ...``.
+
+Every bad input ends in one line on stderr, ``exu-vbi: error: <what> ...``, and exit code 2,
+before anything is computed or written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import tempfile
+from collections.abc import Sequence
+from pathlib import Path
+
+EXIT_USAGE = 2
+
+
+class UsageError(Exception):
+    """Bad command-line input (exit code 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise UsageError(message)
+
+
+def _float(name: str):  # noqa: ANN202
+    """Argparse type: a float, with a one-line message naming nothing (argparse adds it)."""
+
+    def conv(text: str) -> float:
+        try:
+            return float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be a number (got {text!r})")
+    return conv
+
+
+def _int(name: str):  # noqa: ANN202
+    """Argparse type: an integer."""
+
+    def conv(text: str) -> int:
+        try:
+            return int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})")
+    return conv
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``exu-vbi``."""
+    p = _Parser(prog="exu-vbi", description="Vehicle-bridge interaction on Exudyn: the Tatra "
+                "815 on the two-span bridge of Valaskova, Kucharova, Melcer (2020).")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    run = sub.add_parser("run", help="simulate one crossing and write history.csv, "
+                         "extremes.csv, run.json")
+    run.add_argument("--bridge", default="2dof", metavar="MODEL",
+                     help="bridge model: 2dof (classical, §2.1) or fem (default 2dof)")
+    run.add_argument("--speed", type=_float("--speed"), default=70.0, metavar="KMH",
+                     help="vehicle speed in km/h (default 70)")
+    run.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    run.add_argument("--solver", default="generalized_alpha",
+                     help="generalized_alpha (default), newmark, dopri5 or rk44")
+    run.add_argument("--step", type=_float("--step"), default=1e-3, metavar="S",
+                     help="integration step in s (default 0.001; dopri5: largest step)")
+    run.add_argument("--output-step", type=_float("--output-step"), default=None, metavar="S",
+                     help="output period in s (default: the step)")
+    run.add_argument("--spectral-radius", type=_float("--spectral-radius"), default=0.9,
+                     metavar="RHO", help="generalized-alpha spectral radius (default 0.9)")
+    run.add_argument("--load-distribution", default="sine", metavar="NAME",
+                     help="2dof load distribution Phi_F: sine (default, reproduces Table 1) "
+                     "or linear (the hat function of Eq. 2)")
+    run.add_argument("--elements-per-span", type=_int("--elements-per-span"), default=None,
+                     metavar="N", help="fem: elements per span (default 20)")
+    run.add_argument("--initial-state", default="paper", metavar="NAME",
+                     help="vehicle initial state: paper (§5, default) or static")
+    run.add_argument("--x0", type=_float("--x0"), default=0.0, metavar="M",
+                     help="front axle position at t = 0 in m (default 0, the bridge start)")
+    run.add_argument("--t-end", type=_float("--t-end"), default=None, metavar="S",
+                     help="end time in s (default: the last axle leaves the bridge)")
+    return p
+
+
+def _check_writable(out: str) -> tuple[Path, bool]:
+    """Make sure ``out`` can be written; returns the path and whether it was created."""
+    path = Path(out)
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"--out: {out!r} exists and is not a folder")
+    created = not path.exists()
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(prefix=".exu_vbi-probe-", dir=path)
+        os.close(fd)
+        os.remove(probe)
+    except OSError as err:
+        if created:
+            _remove_empty(path)
+        raise UsageError(f"--out: cannot write to {out!r} ({err.strerror or err})")
+    return path, created
+
+
+def _remove_empty(path: Path) -> None:
+    try:
+        path.rmdir()
+    except OSError:
+        pass
+
+
+def _run(args: argparse.Namespace) -> int:
+    from .params import ClassicalModel, FemModel, SolverSettings
+    from .spec import RunSpec
+
+    name = args.bridge
+    try:
+        if name in ("2dof", "classical"):
+            if args.elements_per_span is not None:
+                raise UsageError("--elements-per-span applies to --bridge fem only")
+            model: object = ClassicalModel(load_distribution=args.load_distribution)
+        elif name == "fem":
+            kw = {} if args.elements_per_span is None else {
+                "elements_per_span": args.elements_per_span}
+            model = FemModel(**kw)
+        else:
+            raise UsageError(f"--bridge must be one of '2dof', 'fem' (got {name!r})")
+        solver = SolverSettings(method=args.solver, step=args.step,
+                                output_step=args.output_step if args.output_step is not None
+                                else args.step, spectral_radius=args.spectral_radius)
+        spec = RunSpec(model=model, speed_kmh=args.speed, solver=solver,  # type: ignore
+                       initial_state=args.initial_state, x0=args.x0, t_end=args.t_end)
+    except ValueError as err:
+        raise UsageError(_cli_names(str(err)))
+    out, created = _check_writable(args.out)
+    from .simulation import build, solve
+
+    try:
+        result = solve(build(spec))
+    except BaseException:
+        if created:
+            _remove_empty(out)
+        raise
+    result.save(out)
+    print(f"exu-vbi run: {spec.model.name} bridge, {spec.speed_kmh:g} km/h, "
+          f"{spec.solver.method}, {result.stats['steps']} steps in "
+          f"{result.stats['solve_s']:.3f} s")
+    print(f"{'quantity':<16}{'value [mm]':>14}{'time [s]':>12}")
+    for e in result.extremes():
+        print(f"{e.quantity:<16}{e.value:>14.6f}{e.time:>12.4f}")
+    if result.message:
+        print(f"warning: {result.message}", file=sys.stderr)
+    print(f"wrote {out / 'history.csv'}, {out / 'extremes.csv'}, {out / 'run.json'}")
+    return 0 if result.success else 1
+
+
+_CLI_NAMES = {"speed must": "--speed must", "step must": "--step must",
+              "output_step must": "--output-step must", "solver must": "--solver must",
+              "load_distribution must": "--load-distribution must",
+              "spectral_radius must": "--spectral-radius must",
+              "t_end must": "--t-end must", "x0 must": "--x0 must",
+              "elements_per_span must": "--elements-per-span must",
+              "initial_state must": "--initial-state must"}
+
+
+def _cli_names(msg: str) -> str:
+    """Name the command-line option rather than the Python field in a message."""
+    for k, v in _CLI_NAMES.items():
+        if msg.startswith(k):
+            return v + msg[len(k):]
+    return msg
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``exu-vbi``; returns the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return EXIT_USAGE
+        if args.command == "run":
+            return _run(args)
+        raise UsageError(f"unknown command {args.command!r}")
+    except UsageError as err:
+        print(f"exu-vbi: error: {err}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("exu-vbi: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

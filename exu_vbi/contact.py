@@ -1,0 +1,275 @@
+"""The moving wheel-bridge contact: tyre forces placed on the bridge as the vehicle moves.
+
+Each wheel i at x_i(t) = x0 - offset_i + e t has a tyre (stiffness k_i, damping c_i,
+static load G_i) between its axle and the road. With the bridge shape weights at x_i
+(see :mod:`exu_vbi.shapes`) the tyre compression and its total time derivative are
+
+    delta_i   = w_i . q_b - L_i . q_v + r(x_i)
+    delta_i'  = w_i . q_b' + e wx_i . q_b - L_i . q_v' + e r'(x_i)     (convective term e wx)
+
+(L_i picks the wheel's vertical displacement from the vehicle coordinates, r is the road
+unevenness), the compressive tyre force is F_i = G_i + k_i delta_i + c_i delta_i' and its
+generalized force is +L_i F_i on the vehicle and -wf_i F_i on the bridge (Eq. 7; wf is the
+load distribution Phi_F). The paper's contact force (Eq. 10, up positive) is F_int = -F_i.
+
+The coupling is linear in the coordinates with coefficients that depend on time only:
+K_c(t) q + D_c(t) q' = f_c(t). It lives in one Exudyn ``ObjectGenericODE2`` over the bridge
+and wheel-carrying vehicle nodes, in one of two ways:
+
+- ``ltv`` (implicit solvers): a pre-step function writes K_c, D_c, f_c at the *end* of the
+  coming step, where generalized-alpha/Newmark evaluate the residual, so every Newton
+  iterate sees the exact contact forces of its own state; no Python runs inside Newton.
+  The matrices are tabulated in vectorised chunks of steps ahead of time.
+- ``force`` (explicit solvers): a force user function evaluates the same terms at every
+  stage time and state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .road import RoadProfile, SmoothRoad
+from .shapes import BridgeShape
+
+
+@dataclass(frozen=True)
+class Wheels:
+    """The tyres of a vehicle.
+
+    Attributes
+    ----------
+    names : (W,) labels; offset : (W,) m behind the vehicle reference point (front axle);
+    k : (W,) N/m; c : (W,) N s/m; G : (W,) N, static wheel loads (compression positive);
+    vidx : (W, Q) indices into the vehicle coupling coordinates; vw : (W, Q) weights, so that
+    the wheel's vertical displacement is sum(vw * q_v[vidx]).
+    """
+
+    names: tuple[str, ...]
+    offset: np.ndarray
+    k: np.ndarray
+    c: np.ndarray
+    G: np.ndarray
+    vidx: np.ndarray
+    vw: np.ndarray
+
+    @property
+    def count(self) -> int:
+        """Number of wheels W."""
+        return len(self.names)
+
+
+class MovingContact:
+    """Tyre forces of a set of wheels moving at constant speed over a bridge shape."""
+
+    def __init__(self, shape: BridgeShape, wheels: Wheels, n_vehicle_coords: int,
+                 speed: float, x0: float, road: RoadProfile) -> None:
+        self.shape = shape
+        self.wheels = wheels
+        self.nb = int(shape.n_coords)
+        self.nv = int(n_vehicle_coords)
+        self.nc = self.nb + self.nv
+        self.speed = float(speed)
+        self.x0 = float(x0)
+        self.road = road
+
+    # -- geometry ------------------------------------------------------------------------
+    def positions(self, t: np.ndarray) -> np.ndarray:
+        """Wheel positions x_i(t) in m, shape (T, W)."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        return self.x0 - self.wheels.offset[None, :] + self.speed * t[:, None]
+
+    def _pieces(self, t: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Index set J and vectors B (force distribution), colK, colD over J; load f0.
+
+        Shapes (T, W, E) with E = P + Q, and f0 (T, W).
+        """
+        wh = self.wheels
+        X = self.positions(t)
+        T, W = X.shape
+        bidx, w, wx, wf = self.shape.weights(X)
+        e = self.speed
+        vidx = np.broadcast_to(wh.vidx[None] + self.nb, (T,) + wh.vidx.shape)
+        vw = np.broadcast_to(wh.vw[None], (T,) + wh.vw.shape)
+        k = wh.k[None, :, None]
+        c = wh.c[None, :, None]
+        J = np.concatenate([bidx, vidx], axis=-1)
+        B = np.concatenate([-wf, vw], axis=-1)
+        colK = np.concatenate([k * w + c * e * wx, -k * vw], axis=-1)
+        colD = np.concatenate([c * w, -c * vw], axis=-1)
+        f0 = wh.G[None, :] + wh.k[None, :] * self.road.elevation(X) \
+            + wh.c[None, :] * e * self.road.slope(X)
+        return J, B, colK, colD, f0
+
+    # -- coupling matrices -----------------------------------------------------------------
+    def dense(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """K_c (T, nc, nc), D_c (T, nc, nc) and f_c (T, nc) at times t."""
+        J, B, colK, colD, f0 = self._pieces(t)
+        T, W, _ = J.shape
+        ti = np.broadcast_to(np.arange(T)[:, None, None], J.shape)
+        wi = np.broadcast_to(np.arange(W)[None, :, None], J.shape)
+
+        def scatter(vals: np.ndarray) -> np.ndarray:
+            # per wheel, a dense vector over the coupling coordinates (J may repeat an index)
+            out = np.zeros((T, W, self.nc))
+            np.add.at(out, (ti, wi, J), vals)
+            return out
+
+        Bd = scatter(B)
+        K = -np.einsum("twi,twj->tij", Bd, scatter(colK))
+        D = -np.einsum("twi,twj->tij", Bd, scatter(colD))
+        f = np.einsum("twi,tw->ti", Bd, f0)
+        return K, D, f
+
+    # -- tyre forces from a recorded state --------------------------------------------------
+    def compression(self, t: np.ndarray, qb: np.ndarray, qb_t: np.ndarray, qv: np.ndarray,
+                    qv_t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Tyre compression delta (m) and its rate (m/s), shapes (T, W).
+
+        ``qb`` (T, nb), ``qv`` (T, nv) are the coupling coordinates of bridge and vehicle.
+        """
+        wh = self.wheels
+        X = self.positions(t)
+        bidx, w, wx, _ = self.shape.weights(X)
+        T = X.shape[0]
+        ti = np.arange(T)[:, None, None]
+        qbw, qbw_t = qb[ti, bidx], qb_t[ti, bidx]
+        qvw, qvw_t = qv[ti, wh.vidx[None]], qv_t[ti, wh.vidx[None]]
+        r, rx = self.road.elevation(X), self.road.slope(X)
+        delta = np.sum(w * qbw, -1) - np.sum(wh.vw[None] * qvw, -1) + r
+        delta_t = (np.sum(w * qbw_t, -1) + self.speed * np.sum(wx * qbw, -1)
+                   - np.sum(wh.vw[None] * qvw_t, -1) + self.speed * rx)
+        return delta, delta_t
+
+    def tyre_forces(self, t: np.ndarray, qb: np.ndarray, qb_t: np.ndarray, qv: np.ndarray,
+                    qv_t: np.ndarray) -> np.ndarray:
+        """Compressive tyre forces G + k delta + c delta' in N, shape (T, W)."""
+        d, d_t = self.compression(t, qb, qb_t, qv, qv_t)
+        wh = self.wheels
+        return wh.G[None] + wh.k[None] * d + wh.c[None] * d_t
+
+
+# -----------------------------------------------------------------------------------------
+# Exudyn side
+# -----------------------------------------------------------------------------------------
+class _StepTable:
+    """K_c, D_c, f_c tabulated on the step grid t_n = n*h in chunks computed on demand."""
+
+    def __init__(self, contact: MovingContact, h: float, chunk: int = 512) -> None:
+        self.contact = contact
+        self.h = h
+        self.chunk = chunk
+        self._start = -1
+        self._K = self._D = self._f = np.zeros((0, 0, 0))
+
+    def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        n_float = t / self.h
+        n = int(round(n_float))
+        if abs(n_float - n) > 1e-6:  # off the grid (a reduced step): compute directly
+            K, D, f = self.contact.dense(np.array([t]))
+            return K[0], D[0], f[0]
+        if not (self._start <= n < self._start + self.chunk) or self._start < 0:
+            self._start = n
+            self._K, self._D, self._f = self.contact.dense(
+                self.h * np.arange(n, n + self.chunk))
+        i = n - self._start
+        return self._K[i], self._D[i], self._f[i]
+
+
+@dataclass
+class ContactHandle:
+    """The coupling object in an Exudyn system (returned by :func:`attach_contact`)."""
+
+    object_index: Any
+    mode: str
+    table: _StepTable | None
+
+
+def attach_contact(mbs: Any, contact: MovingContact, nodes: list[Any], *, mode: str,
+                   step: float) -> ContactHandle:
+    """Add the coupling ``ObjectGenericODE2`` over ``nodes`` (bridge first, then vehicle).
+
+    Parameters
+    ----------
+    mode
+        ``'ltv'`` for implicit solvers, ``'force'`` for explicit ones, ``'static'`` for a
+        frozen contact (static solves; the speed is irrelevant there).
+    step
+        Integration step in s (the grid of the ``ltv`` table).
+    """
+    import exudyn as exu  # noqa: F401  (kept local: this module's NumPy part needs no Exudyn)
+    from exudyn.itemInterface import ObjectGenericODE2
+
+    nc = contact.nc
+    K0, D0, f0 = contact.dense(np.array([0.0]))
+    zero = np.zeros((nc, nc))
+    if mode in ("ltv", "static"):
+        oC = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=zero,
+                                             stiffnessMatrix=K0[0], dampingMatrix=D0[0],
+                                             forceVector=f0[0]))
+        table = None
+        if mode == "ltv":
+            table = _StepTable(contact, step)
+
+            def pre_step(mbs_: Any, t: float) -> bool:
+                # Exudyn calls this with t = end of the coming step (and once with t = 1 in a
+                # static solve, which never uses mode 'ltv')
+                K, D, f = table.at(t)
+                mbs_.SetObjectParameter(oC, "stiffnessMatrix", K)
+                mbs_.SetObjectParameter(oC, "dampingMatrix", D)
+                mbs_.SetObjectParameter(oC, "forceVector", f)
+                return True
+
+            mbs.SetPreStepUserFunction(pre_step)
+        return ContactHandle(oC, mode, table)
+    if mode == "force":
+        oC = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=zero,
+                                             forceUserFunction=stage_force(contact)))
+        return ContactHandle(oC, mode, None)
+    raise ValueError(f"contact mode must be one of 'ltv', 'force', 'static' (got {mode!r})")
+
+
+def stage_force(contact: MovingContact) -> Any:
+    """The coupling's generalized force as an Exudyn force user function, in plain Python.
+
+    Called by the explicit solvers at every stage with that stage's time and state; it
+    evaluates the same tyre law as :meth:`MovingContact.dense` one wheel at a time, without
+    NumPy, because a Python call per stage is this path's whole cost (about 4 us).
+    """
+    wh = contact.wheels
+    nc, nb, e, x0 = contact.nc, contact.nb, contact.speed, contact.x0
+    point = contact.shape.point
+    road = contact.road
+    smooth = isinstance(road, SmoothRoad)
+    wheels = []
+    for k in range(wh.count):
+        vid = [(nb + int(i), float(w)) for i, w in zip(wh.vidx[k], wh.vw[k]) if w != 0.0]
+        wheels.append((x0 - float(wh.offset[k]), float(wh.k[k]), float(wh.c[k]),
+                       float(wh.G[k]), vid))
+
+    def force(mbs: Any, t: float, item: int, q: list[float], q_t: list[float]) -> list[float]:
+        out = [0.0] * nc
+        for xs, k, c, G, vid in wheels:
+            x = xs + e * t
+            pts = point(x)
+            u = ud = 0.0
+            for i, w, wx, _ in pts:
+                u += w * q[i]
+                ud += w * q_t[i] + e * wx * q[i]
+            if not smooth:
+                xa = np.array(x)
+                u += float(road.elevation(xa))
+                ud += e * float(road.slope(xa))
+            for i, w in vid:
+                u -= w * q[i]
+                ud -= w * q_t[i]
+            F = G + k * u + c * ud
+            for i, _, _, wf in pts:
+                out[i] -= wf * F
+            for i, w in vid:
+                out[i] += w * F
+        return out
+
+    return force

@@ -1,0 +1,200 @@
+"""The result of a run: named time series with units, extremes (Table 1), save and load.
+
+On disk a result is a folder with
+
+- ``history.csv``: a header row, then one row per output time; the first column is
+  ``time_s``; deflections in mm (up positive), forces in kN, angles in mrad;
+- ``extremes.csv``: ``quantity, value_mm, time_s``, Table 1's rows for the run;
+- ``run.json``: every parameter and solver setting, versions, statistics.
+
+The files are first written to a hidden temporary folder beside the target and then moved
+in, so an interrupted or failed save leaves no half-written file behind.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Extreme:
+    """One extreme of a series: value in the series' unit and its time in s."""
+
+    quantity: str
+    value: float
+    time: float
+    label: str = ""
+
+
+@dataclass
+class SimulationResult:
+    """Time series of one run.
+
+    Attributes
+    ----------
+    time : (T,) s
+    series : name -> (T,) values; ``units`` and ``descriptions`` by the same names
+    spec : the run's parameters as a plain dict (what ``run.json`` stores)
+    stats : solver statistics and timings
+    success, message : whether the solver finished, and any warning
+    """
+
+    time: np.ndarray
+    series: dict[str, np.ndarray]
+    units: dict[str, str]
+    descriptions: dict[str, str] = field(default_factory=dict)
+    spec: dict[str, Any] = field(default_factory=dict)
+    stats: dict[str, Any] = field(default_factory=dict)
+    success: bool = True
+    message: str = ""
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        """Return the series ``name`` (or ``'time_s'``)."""
+        if name == "time_s":
+            return self.time
+        if name not in self.series:
+            raise KeyError(f"no series {name!r}; available: {', '.join(self.series)}")
+        return self.series[name]
+
+    @property
+    def names(self) -> list[str]:
+        """Series names in output order."""
+        return list(self.series)
+
+    def extremes(self) -> list[Extreme]:
+        """Table 1's rows: bridge mid-span minima and maxima, vehicle maxima."""
+        out: list[Extreme] = []
+        n_spans = sum(1 for k in self.series if k.startswith("mid") and k.endswith("_mm"))
+        order: list[tuple[int, str]] = []
+        for j in range(1, n_spans + 1):
+            # Table 1 lists span 1 as (min, max) and span 2 as (max, min)
+            order += [(j, "max"), (j, "min")] if j % 2 == 0 else [(j, "min"), (j, "max")]
+        for j, kind in order:
+            name = f"mid{j}_mm"
+            t, v = peak(self.time, self.series[name], kind)
+            out.append(Extreme(f"mid{j}_{kind}", v, t, f"{kind} mid-span {j}"))
+        for name, label in (("gc_mm", "centre of gravity"), ("front_axle_mm", "front axle"),
+                            ("rear_axle_mm", "rear axle")):
+            if name in self.series:
+                t, v = peak(self.time, self.series[name], "max")
+                out.append(Extreme(name[:-3] + "_max", v, t, f"max {label}"))
+        return out
+
+    def extreme(self, quantity: str) -> Extreme:
+        """Return one extreme by its quantity name, e.g. ``'mid1_min'``."""
+        for e in self.extremes():
+            if e.quantity == quantity:
+                return e
+        raise KeyError(f"no extreme {quantity!r}")
+
+    # -- files -----------------------------------------------------------------------------
+    def save(self, directory: str | os.PathLike[str]) -> Path:
+        """Write history.csv, extremes.csv and run.json into ``directory`` (created)."""
+        target = Path(directory)
+        files = {
+            "history.csv": self._history_csv(),
+            "extremes.csv": self._extremes_csv(),
+            "run.json": json.dumps(self._run_json(), indent=2, default=_json_default) + "\n",
+        }
+        write_files_atomically(target, files)
+        return target
+
+    def _history_csv(self) -> str:
+        names = ["time_s"] + self.names
+        data = np.column_stack([self.time] + [self.series[n] for n in self.names])
+        lines = [",".join(names)]
+        lines += [",".join(f"{v:.10g}" for v in row) for row in data]
+        return "\n".join(lines) + "\n"
+
+    def _extremes_csv(self) -> str:
+        lines = ["quantity,value_mm,time_s"]
+        lines += [f"{e.quantity},{e.value:.9g},{e.time:.6f}" for e in self.extremes()]
+        return "\n".join(lines) + "\n"
+
+    def _run_json(self) -> dict[str, Any]:
+        return {"spec": self.spec, "stats": self.stats, "success": self.success,
+                "message": self.message,
+                "series": {n: {"unit": self.units.get(n, ""),
+                               "description": self.descriptions.get(n, "")}
+                           for n in self.names}}
+
+    @classmethod
+    def load(cls, directory: str | os.PathLike[str]) -> SimulationResult:
+        """Read a result folder written by :meth:`save`."""
+        d = Path(directory)
+        with open(d / "history.csv", newline="") as fh:
+            reader = csv.reader(fh)
+            header = next(reader)
+            rows = np.array([[float(v) for v in r] for r in reader])
+        meta = json.loads((d / "run.json").read_text())
+        info = meta.get("series", {})
+        series = {n: rows[:, i] for i, n in enumerate(header) if i > 0}
+        return cls(time=rows[:, 0], series=series,
+                   units={n: info.get(n, {}).get("unit", "") for n in series},
+                   descriptions={n: info.get(n, {}).get("description", "") for n in series},
+                   spec=meta.get("spec", {}), stats=meta.get("stats", {}),
+                   success=bool(meta.get("success", True)), message=meta.get("message", ""))
+
+
+def peak(t: np.ndarray, y: np.ndarray, kind: str = "max",
+         window: tuple[float, float] | None = None) -> tuple[float, float]:
+    """Time and value of the largest (``'max'``) or smallest (``'min'``) sample of y.
+
+    The sampled extreme is refined by the vertex of the parabola through it and its two
+    neighbours (when both exist), which removes most of the error of a 1 ms grid.
+    ``window`` restricts the search to t0 <= t <= t1.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    sign = 1.0 if kind == "max" else -1.0
+    idx = np.arange(len(t))
+    if window is not None:
+        idx = idx[(t >= window[0]) & (t <= window[1])]
+        if len(idx) == 0:
+            return float("nan"), float("nan")
+    i = int(idx[np.argmax(sign * y[idx])])
+    if idx[0] < i < idx[-1]:
+        y0, y1, y2 = y[i - 1], y[i], y[i + 1]
+        den = y0 - 2 * y1 + y2
+        if den != 0.0:
+            d = 0.5 * (y0 - y2) / den
+            if abs(d) <= 1.0:
+                h = 0.5 * (t[i + 1] - t[i - 1])
+                return float(t[i] + d * h), float(y1 - 0.25 * (y0 - y2) * d)
+    return float(t[i]), float(y[i])
+
+
+def write_files_atomically(target: Path, files: dict[str, str]) -> None:
+    """Write text files into ``target``; each file appears complete or not at all."""
+    target = Path(target)
+    made = not target.exists()
+    target.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=".exu_vbi-", dir=target))
+    try:
+        for name, text in files.items():
+            (tmp / name).write_text(text)
+        for name in files:
+            os.replace(tmp / name, target / name)
+    except BaseException:
+        if made:
+            shutil.rmtree(target, ignore_errors=True)
+        raise
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _json_default(o: Any) -> Any:
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    raise TypeError(f"not JSON serialisable: {type(o).__name__}")

@@ -1,0 +1,311 @@
+"""Build the Exudyn system of a run, solve it, and turn the sensor records into a result.
+
+``simulate(...)`` is the one driver; ``build(spec)`` and ``solve(model)`` stay reachable for
+power users and the viewer. This is the one place that turns :class:`SolverSettings` into
+``exudyn.SimulationSettings``.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import time as _time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import __version__
+from .bridge import BridgeHandle, build_bridge
+from .contact import ContactHandle, MovingContact, attach_contact
+from .params import BridgeModel, BridgeParams, SolverSettings, Tatra815, VehicleState
+from .results import SimulationResult
+from .road import RoadProfile, SmoothRoad
+from .spec import RunSpec, n_steps
+from .vehicle import VehicleHandle, build_tatra, tatra_series
+
+os.environ.setdefault("EXUDYN_NO_USER_SETTINGS", "1")  # ignore ~/.exudyn/config.json
+
+EXPLICIT = ("dopri5", "rk44")
+
+
+class SimulationError(RuntimeError):
+    """The time integration did not reach the end time."""
+
+
+@dataclass
+class Model:
+    """An assembled Exudyn system for one run (see :func:`build`)."""
+
+    spec: RunSpec
+    SC: Any
+    mbs: Any
+    bridge: BridgeHandle
+    vehicle: VehicleHandle
+    contact: MovingContact
+    coupling: ContactHandle
+    t_end: float
+    n_steps: int
+    static: bool
+    build_time: float
+
+
+def build(spec: RunSpec, *, static: bool = False, position: float | None = None) -> Model:
+    """Assemble the Exudyn system of ``spec``.
+
+    ``static=True`` builds the vehicle at rest with its front axle at ``position`` (m) and
+    its horizontal coordinates held, for :func:`exu_vbi.analysis.static_response`.
+    """
+    import exudyn as exu
+
+    t0 = _time.perf_counter()
+    SC = exu.SystemContainer()
+    mbs = SC.AddSystem()
+    bridge = build_bridge(mbs, spec.bridge, spec.model)
+    x0 = spec.x0 if position is None else float(position)
+    vehicle = build_tatra(mbs, spec.vehicle, x0=x0, speed=spec.speed,
+                          state=spec.initial_state, static=static)
+    speed = 0.0 if static else spec.speed
+    contact = MovingContact(bridge.shape, vehicle.wheels, vehicle.n_coords, speed, x0, spec.road)
+    method = spec.solver.method
+    mode = "static" if static else ("force" if method in EXPLICIT else "ltv")
+    coupling = attach_contact(mbs, contact, bridge.nodes + vehicle.coupling_nodes, mode=mode,
+                              step=spec.solver.step)
+    mbs.Assemble()
+    t_end = spec.end_time
+    return Model(spec=spec, SC=SC, mbs=mbs, bridge=bridge, vehicle=vehicle, contact=contact,
+                 coupling=coupling, t_end=t_end, n_steps=n_steps(t_end, spec.solver.step),
+                 static=static, build_time=_time.perf_counter() - t0)
+
+
+def simulation_settings(solver: SolverSettings, n: int, *, sparse: bool = False,
+                        solution_file: str | None = None) -> Any:
+    """Exudyn settings for ``n`` steps of ``solver.step`` (the only place that makes them)."""
+    import exudyn as exu
+
+    ss = exu.SimulationSettings()
+    ti = ss.timeIntegration
+    ti.numberOfSteps = n
+    ti.endTime = n * solver.step
+    ti.verboseMode = 0
+    ti.newton.relativeTolerance = solver.newton_rtol
+    ti.newton.absoluteTolerance = 1e-12
+    # explicit solvers record every step; collect() interpolates onto the output grid
+    ss.solution.sensors.writePeriod = solver.output_step if solver.implicit else 1e-12
+    ss.solution.file.write = solution_file is not None
+    if solution_file is not None:
+        ss.solution.file.name = solution_file
+        ss.solution.file.binary = True
+        ss.solution.file.writePeriod = solver.output_step
+    ss.parallel.numberOfThreads = 1
+    ga = ti.generalizedAlpha
+    ga.computeInitialAccelerations = True
+    if solver.method == "generalized_alpha":
+        ga.spectralRadius = solver.spectral_radius
+    elif solver.method == "newmark":
+        ga.useNewmark = True
+        ga.newmarkBeta = 0.25
+        ga.newmarkGamma = 0.5
+    elif solver.method == "dopri5":
+        ti.automaticStepSize = True
+        ti.relativeTolerance = solver.rtol
+        ti.absoluteTolerance = solver.atol
+        ti.explicit.eliminateConstraints = False
+    elif solver.method == "rk44":
+        ti.automaticStepSize = False
+        ti.explicit.eliminateConstraints = False
+    if sparse:
+        ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
+    return ss
+
+
+def _solver_type(method: str) -> Any:
+    import exudyn as exu
+
+    return {"generalized_alpha": exu.DynamicSolverType.GeneralizedAlpha,
+            "newmark": exu.DynamicSolverType.GeneralizedAlpha,
+            "dopri5": exu.DynamicSolverType.DOPRI5,
+            "rk44": exu.DynamicSolverType.RK44}[method]
+
+
+def solve(model: Model, *, solution_file: str | None = None) -> SimulationResult:
+    """Integrate ``model`` from 0 to its end time and return the result."""
+    spec = model.spec
+    solver = spec.solver
+    mbs = model.mbs
+    sparse = model.bridge.n_coords > 60
+    ss = simulation_settings(solver, model.n_steps, sparse=sparse, solution_file=solution_file)
+    t0 = _time.perf_counter()
+    import exudyn as exu
+
+    # Exudyn warns that Python user functions allocate memory at every explicit step
+    warn = exu.config.suppressWarnings
+    exu.config.suppressWarnings = not solver.implicit or warn
+    try:
+        ok = bool(mbs.SolveDynamic(ss, solverType=_solver_type(solver.method)))
+        why = "" if ok else str(mbs.sys["dynamicSolver"].GetErrorString())
+    except (RuntimeError, ValueError) as err:  # Exudyn's SolverError, ModelError
+        ok, why = False, str(err).strip().splitlines()[0]
+    finally:
+        exu.config.suppressWarnings = warn
+    if not ok:
+        t_fail = float(mbs.sys["dynamicSolver"].it.currentTime)
+        raise SimulationError(f"{solver.method} solver failed at t = {t_fail:.4f} s"
+                              + (f": {why}" if why else ""))
+    solve_time = _time.perf_counter() - t0
+    it = mbs.sys["dynamicSolver"].it
+    stats = {"build_s": model.build_time, "solve_s": solve_time, "steps": int(it.currentStepIndex),
+             "newton_iterations": int(it.newtonStepsCount),
+             "jacobians": int(it.newtonJacobiCount), "end_time_s": float(it.currentTime)}
+    t1 = _time.perf_counter()
+    result = collect(model, grid=not solver.implicit)
+    stats["post_s"] = _time.perf_counter() - t1
+    result.stats = stats
+    return result
+
+
+def _records(mbs: Any, sensors: tuple[Any, Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    q = np.asarray(mbs.GetSensorStoredData(sensors[0]))
+    v = np.asarray(mbs.GetSensorStoredData(sensors[1]))
+    return q[:, 0], q[:, 1:], v[:, 1:]
+
+
+def _hermite_resample(t: np.ndarray, q: np.ndarray, v: np.ndarray,
+                      tg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Cubic Hermite interpolation of positions q and velocities v (rows at t) onto tg."""
+    i = np.clip(np.searchsorted(t, tg, side="right") - 1, 0, len(t) - 2)
+    h = (t[i + 1] - t[i])[:, None]
+    s = ((tg - t[i])[:, None] / h)
+    h00 = 2 * s**3 - 3 * s**2 + 1
+    h10 = s**3 - 2 * s**2 + s
+    h01 = -2 * s**3 + 3 * s**2
+    h11 = s**3 - s**2
+    qg = h00 * q[i] + h10 * h * v[i] + h01 * q[i + 1] + h11 * h * v[i + 1]
+    dh00 = (6 * s**2 - 6 * s) / h
+    dh10 = 3 * s**2 - 4 * s + 1
+    dh01 = (-6 * s**2 + 6 * s) / h
+    dh11 = 3 * s**2 - 2 * s
+    vg = dh00 * q[i] + dh10 * v[i] + dh01 * q[i + 1] + dh11 * v[i + 1]
+    return qg, vg
+
+
+def collect(model: Model, *, grid: bool = False) -> SimulationResult:
+    """Turn the stored sensor data of a solved model into a :class:`SimulationResult`.
+
+    ``grid=True`` interpolates records written at the solver's own steps (explicit) onto the
+    output grid, with cubic Hermite interpolation of positions and velocities.
+    """
+    mbs, spec = model.mbs, model.spec
+    tg = None
+    if grid:
+        dt = spec.solver.output_step
+        tg = dt * np.arange(n_steps(model.t_end, dt) + 1)  # same end as the implicit grid
+
+    def rec(sensors: tuple[Any, Any]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        t, q, v = _records(mbs, sensors)
+        if tg is not None:
+            keep = np.concatenate([[True], np.diff(t) > 0])
+            q, v = _hermite_resample(t[keep], q[keep], v[keep], tg)
+            t = tg
+        return t, q, v
+
+    bq, bv = [], []
+    for s in model.bridge.sensors:
+        t, q, v = rec(s)
+        bq.append(q)
+        bv.append(v)
+    qb, qb_t = np.hstack(bq), np.hstack(bv)
+    vq: dict[str, np.ndarray] = {}
+    vv: dict[str, np.ndarray] = {}
+    for name, s in model.vehicle.sensors.items():
+        _, vq[name], vv[name] = rec(s)
+    n = min(len(t), qb.shape[0], *(a.shape[0] for a in vq.values()))
+    t, qb, qb_t = t[:n], qb[:n], qb_t[:n]
+    k = np.round(t / spec.solver.output_step)
+    if np.all(np.abs(t / spec.solver.output_step - k) < 1e-6):
+        t = k * spec.solver.output_step  # Exudyn's time accumulates round-off over the steps
+    vq = {k: a[:n] for k, a in vq.items()}
+    vv = {k: a[:n] for k, a in vv.items()}
+    qv = np.hstack([vq["front_axle"], vq["bogie"]])
+    qv_t = np.hstack([vv["front_axle"], vv["bogie"]])
+
+    series: dict[str, np.ndarray] = {}
+    units: dict[str, str] = {}
+    desc: dict[str, str] = {}
+    mids = np.array(spec.bridge.midspans)
+    w_mid = model.bridge.deflection(mids, qb)
+    for j in range(len(mids)):
+        name = f"mid{j + 1}_mm"
+        series[name], units[name] = 1e3 * w_mid[:, j], "mm"
+        desc[name] = f"deflection at mid-span {j + 1}, x = {mids[j]:g} m (point {j + 1})"
+    for name, (vals, unit, d) in tatra_series(vq).items():
+        series[name], units[name], desc[name] = vals, unit, d
+    F = model.contact.tyre_forces(t, qb, qb_t, qv, qv_t)
+    for i, wname in enumerate(("F6_kN", "F7_kN", "F8_kN")):
+        series[wname], units[wname] = -1e-3 * F[:, i], "kN"
+        desc[wname] = (f"tyre contact force F_int,{6 + i} ({model.contact.wheels.names[i]} "
+                       "wheel), Eq. (10), up positive")
+    series["x_front_m"], units["x_front_m"] = model.contact.positions(t)[:, 0], "m"
+    desc["x_front_m"] = "front axle position (bridge from 0 to its length)"
+    message = ""
+    lift = np.nonzero(np.min(F, axis=0) < 0.0)[0]
+    if len(lift):
+        names = ", ".join(model.contact.wheels.names[i] for i in lift)
+        message = (f"tyre force became tensile ({names} wheel): the linear contact kept the "
+                   "wheel on the road; results past lift-off are not physical")
+    return SimulationResult(time=t, series=series, units=units, descriptions=desc,
+                            spec=run_metadata(spec), message=message)
+
+
+def run_metadata(spec: RunSpec) -> dict[str, Any]:
+    """The spec plus the versions that produced the run (what run.json stores)."""
+    import exudyn as exu
+
+    d = spec.to_dict()
+    d["versions"] = {"exu_vbi": __version__, "exudyn": exu.GetVersionString(),
+                     "numpy": np.__version__, "python": platform.python_version()}
+    d["end_time_s"] = spec.end_time
+    return d
+
+
+def simulate(bridge: BridgeParams | None = None, vehicle: Tatra815 | None = None,
+             speed_kmh: float = 70.0, *, model: str | BridgeModel = "2dof",
+             initial_state: VehicleState | str = "paper",
+             solver: SolverSettings | str | None = None, road: RoadProfile | None = None,
+             x0: float = 0.0, t_end: float | None = None) -> SimulationResult:
+    """Simulate one crossing of ``vehicle`` over ``bridge`` at ``speed_kmh``.
+
+    Parameters
+    ----------
+    bridge
+        Bridge parameters; default the paper's two-span bridge (§4.1).
+    vehicle
+        Vehicle parameters; default the paper's Tatra 815 (§4.2).
+    speed_kmh
+        Constant speed in km/h.
+    model
+        Bridge model: ``'2dof'`` (classical, §2.1), ``'fem'``, or a model object such as
+        ``ClassicalModel(load_distribution='linear')``.
+    initial_state
+        ``'paper'`` (§5), ``'static'`` (equilibrium) or a :class:`VehicleState`.
+    solver
+        :class:`SolverSettings` or a method name; default generalized-alpha, 1 ms.
+    road
+        Road unevenness profile; default smooth.
+    x0
+        Front axle position at t = 0 in m (the bridge starts at 0).
+    t_end
+        End time in s; default when the last axle leaves the bridge.
+
+    Returns
+    -------
+    SimulationResult
+        Series ``mid1_mm``... (bridge), ``gc_mm``, ``front_axle_mm``, ``rear_axle_mm``,
+        pitches, tyre forces ``F6_kN``..., ``x_front_m``.
+    """
+    spec = RunSpec(bridge=bridge or BridgeParams(), model=model, vehicle=vehicle or Tatra815(),
+                   initial_state=initial_state,  # type: ignore[arg-type]
+                   speed_kmh=speed_kmh, x0=x0, t_end=t_end,
+                   solver=solver if solver is not None else SolverSettings(),  # type: ignore
+                   road=road or SmoothRoad())
+    return solve(build(spec))
