@@ -61,10 +61,11 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", required=True, metavar="DIR", help="output folder")
     run.add_argument("--solver", default="generalized_alpha",
                      help="generalized_alpha (default), newmark, dopri5 or rk44")
-    run.add_argument("--step", type=_float("--step"), default=1e-3, metavar="S",
-                     help="integration step in s (default 0.001; dopri5: largest step)")
+    run.add_argument("--step", type=_float("--step"), default=None, metavar="S",
+                     help="integration step in s (default 0.001; dopri5: largest step, "
+                     "default 0.01)")
     run.add_argument("--output-step", type=_float("--output-step"), default=None, metavar="S",
-                     help="output period in s (default: the step)")
+                     help="output period in s (default 0.001)")
     run.add_argument("--spectral-radius", type=_float("--spectral-radius"), default=0.9,
                      metavar="RHO", help="generalized-alpha spectral radius (default 0.9)")
     run.add_argument("--load-distribution", default="sine", metavar="NAME",
@@ -78,7 +79,41 @@ def build_parser() -> argparse.ArgumentParser:
                      help="front axle position at t = 0 in m (default 0, the bridge start)")
     run.add_argument("--t-end", type=_float("--t-end"), default=None, metavar="S",
                      help="end time in s (default: the last axle leaves the bridge)")
+    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                     help="change one parameter, e.g. vehicle.m1=23000, bridge.E=3.6e10, "
+                     "bridge.spans=30,30 (repeatable; SI units as in exu_vbi.params)")
     return p
+
+
+def apply_settings(bridge: object, vehicle: object, items: Sequence[str]) -> tuple[object, object]:
+    """Apply ``--set group.field=value`` items to the bridge and vehicle parameters."""
+    import dataclasses
+
+    groups = {"bridge": bridge, "vehicle": vehicle}
+    for item in items:
+        key, sep, text = item.partition("=")
+        group, dot, name = key.strip().partition(".")
+        if not sep or not dot:
+            raise UsageError(f"--set takes group.field=value (got {item!r})")
+        if group not in groups:
+            raise UsageError(f"--set {key}: the group must be 'bridge' or 'vehicle'")
+        obj = groups[group]
+        names = [f.name for f in dataclasses.fields(obj)]  # type: ignore[arg-type]
+        if name not in names:
+            raise UsageError(f"--set {key}: unknown parameter; {group} has "
+                             f"{', '.join(names)}")
+        try:
+            if name == "spans":
+                value: object = tuple(float(v) for v in text.split(","))
+            else:
+                value = float(text)
+        except ValueError:
+            raise UsageError(f"--set {key}: must be a number (got {text!r})")
+        try:
+            groups[group] = dataclasses.replace(obj, **{name: value})  # type: ignore
+        except ValueError as err:
+            raise UsageError(f"--set {key}: {err}")
+    return groups["bridge"], groups["vehicle"]
 
 
 def _check_writable(out: str) -> tuple[Path, bool]:
@@ -107,7 +142,7 @@ def _remove_empty(path: Path) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from .params import ClassicalModel, FemModel, SolverSettings
+    from .params import BridgeParams, ClassicalModel, FemModel, SolverSettings, Tatra815
     from .spec import RunSpec
 
     name = args.bridge
@@ -123,9 +158,11 @@ def _run(args: argparse.Namespace) -> int:
         else:
             raise UsageError(f"--bridge must be one of '2dof', 'fem' (got {name!r})")
         solver = SolverSettings(method=args.solver, step=args.step,
-                                output_step=args.output_step if args.output_step is not None
-                                else args.step, spectral_radius=args.spectral_radius)
-        spec = RunSpec(model=model, speed_kmh=args.speed, solver=solver,  # type: ignore
+                                output_step=args.output_step,
+                                spectral_radius=args.spectral_radius)
+        bridge, vehicle = apply_settings(BridgeParams(), Tatra815(), args.set)
+        spec = RunSpec(bridge=bridge, model=model, vehicle=vehicle,  # type: ignore[arg-type]
+                       speed_kmh=args.speed, solver=solver,
                        initial_state=args.initial_state, x0=args.x0, t_end=args.t_end)
     except ValueError as err:
         raise UsageError(_cli_names(str(err)))
@@ -185,6 +222,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("exu-vbi: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # output piped into e.g. head: not an error
+        sys.stdout = open(os.devnull, "w")
+        return 0
+    except RuntimeError as err:  # SimulationError: the solver did not reach the end
+        print(f"exu-vbi: error: {err}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

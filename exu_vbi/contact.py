@@ -108,19 +108,19 @@ class MovingContact:
         """K_c (T, nc, nc), D_c (T, nc, nc) and f_c (T, nc) at times t."""
         J, B, colK, colD, f0 = self._pieces(t)
         T, W, _ = J.shape
-        ti = np.broadcast_to(np.arange(T)[:, None, None], J.shape)
-        wi = np.broadcast_to(np.arange(W)[None, :, None], J.shape)
+        nc = self.nc
+        # flat index of (t, wheel, coordinate); J may repeat an index (zero-weight padding)
+        flat = ((np.arange(T)[:, None, None] * W + np.arange(W)[None, :, None]) * nc + J).ravel()
 
         def scatter(vals: np.ndarray) -> np.ndarray:
-            # per wheel, a dense vector over the coupling coordinates (J may repeat an index)
-            out = np.zeros((T, W, self.nc))
-            np.add.at(out, (ti, wi, J), vals)
-            return out
+            # per wheel, a dense vector over the coupling coordinates: (T, W, nc)
+            return np.bincount(flat, vals.ravel(), minlength=T * W * nc).reshape(T, W, nc)
 
         Bd = scatter(B)
-        K = -np.einsum("twi,twj->tij", Bd, scatter(colK))
-        D = -np.einsum("twi,twj->tij", Bd, scatter(colD))
-        f = np.einsum("twi,tw->ti", Bd, f0)
+        BdT = Bd.transpose(0, 2, 1)
+        K = -np.matmul(BdT, scatter(colK))
+        D = -np.matmul(BdT, scatter(colD))
+        f = np.matmul(BdT, f0[..., None])[..., 0]
         return K, D, f
 
     # -- tyre forces from a recorded state --------------------------------------------------
@@ -155,27 +155,31 @@ class MovingContact:
 # Exudyn side
 # -----------------------------------------------------------------------------------------
 class _StepTable:
-    """K_c, D_c, f_c tabulated on the step grid t_n = n*h in chunks computed on demand."""
+    """K_c, D_c, f_c tabulated on the step grid t_n = n*h, in chunks computed on demand."""
 
     def __init__(self, contact: MovingContact, h: float, chunk: int = 512) -> None:
         self.contact = contact
         self.h = h
         self.chunk = chunk
-        self._start = -1
-        self._K = self._D = self._f = np.zeros((0, 0, 0))
+        self.start = -1
+        self.K = self.D = self.f = np.zeros((0, 0, 0))
+
+    def fill(self, n: int) -> None:
+        """Tabulate steps n ... n + chunk - 1."""
+        self.start = n
+        self.K, self.D, self.f = self.contact.dense(self.h * np.arange(n, n + self.chunk))
 
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The matrices at time t (tabulated on the grid, computed directly off it)."""
         n_float = t / self.h
         n = int(round(n_float))
         if abs(n_float - n) > 1e-6:  # off the grid (a reduced step): compute directly
             K, D, f = self.contact.dense(np.array([t]))
             return K[0], D[0], f[0]
-        if not (self._start <= n < self._start + self.chunk) or self._start < 0:
-            self._start = n
-            self._K, self._D, self._f = self.contact.dense(
-                self.h * np.arange(n, n + self.chunk))
-        i = n - self._start
-        return self._K[i], self._D[i], self._f[i]
+        if not (0 <= n - self.start < self.chunk) or self.start < 0:
+            self.fill(n)
+        i = n - self.start
+        return self.K[i], self.D[i], self.f[i]
 
 
 @dataclass
@@ -213,13 +217,22 @@ def attach_contact(mbs: Any, contact: MovingContact, nodes: list[Any], *, mode: 
         if mode == "ltv":
             table = _StepTable(contact, step)
 
+            set_param = mbs.SetObjectParameter
+            inv_h = 1.0 / step
+
             def pre_step(mbs_: Any, t: float) -> bool:
-                # Exudyn calls this with t = end of the coming step (and once with t = 1 in a
-                # static solve, which never uses mode 'ltv')
-                K, D, f = table.at(t)
-                mbs_.SetObjectParameter(oC, "stiffnessMatrix", K)
-                mbs_.SetObjectParameter(oC, "dampingMatrix", D)
-                mbs_.SetObjectParameter(oC, "forceVector", f)
+                # Exudyn calls this with t = end of the coming step, where the implicit
+                # solvers evaluate the residual. Hot path inlined: it runs once a step and
+                # is most of a classical run's cost (see benchmarks/bench_single_run.py).
+                nf = t * inv_h
+                i = int(nf + 0.5) - table.start
+                if 0 <= i < table.chunk and table.start >= 0 and abs(nf - int(nf + 0.5)) < 1e-6:
+                    K, D, f = table.K[i], table.D[i], table.f[i]
+                else:
+                    K, D, f = table.at(t)
+                set_param(oC, "stiffnessMatrix", K)
+                set_param(oC, "dampingMatrix", D)
+                set_param(oC, "forceVector", f)
                 return True
 
             mbs.SetPreStepUserFunction(pre_step)

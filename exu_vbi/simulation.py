@@ -89,7 +89,7 @@ def simulation_settings(solver: SolverSettings, n: int, *, sparse: bool = False,
     ti.endTime = n * solver.step
     ti.verboseMode = 0
     ti.newton.relativeTolerance = solver.newton_rtol
-    ti.newton.absoluteTolerance = 1e-12
+    ti.newton.absoluteTolerance = 1e-8  # N per coordinate: ~1e-15 m of deflection; 1e-12 is below round-off
     # explicit solvers record every step; collect() interpolates onto the output grid
     ss.solution.sensors.writePeriod = solver.output_step if solver.implicit else 1e-12
     ss.solution.file.write = solution_file is not None
@@ -262,7 +262,7 @@ def run_metadata(spec: RunSpec) -> dict[str, Any]:
     import exudyn as exu
 
     d = spec.to_dict()
-    d["versions"] = {"exu_vbi": __version__, "exudyn": exu.GetVersionString(),
+    d["versions"] = {"exu_vbi": __version__, "exudyn": exu.__version__,
                      "numpy": np.__version__, "python": platform.python_version()}
     d["end_time_s"] = spec.end_time
     return d

@@ -1,0 +1,76 @@
+"""Figures (matplotlib is imported here only). Every function takes ``ax=None``, returns axes."""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import numpy as np
+
+from .results import SimulationResult
+
+FIGURE_POINTS = {  # the paper's Figs. 8-12: points 1-5 of Fig. 3
+    8: ("mid1_mm", "Vertical deflection in the middle of the 1st bridge span, point 1"),
+    9: ("mid2_mm", "Vertical deflection in the middle of the 2nd bridge span, point 2"),
+    10: ("gc_mm", "Vertical deflection of the vehicle centre of gravity, point 3"),
+    11: ("front_axle_mm", "Vertical deflection of the vehicle front axle, point 4"),
+    12: ("rear_axle_mm", "Vertical deflection of the vehicle rear axle, point 5"),
+}
+
+
+def _axes(ax: Any) -> Any:
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=(7.0, 3.6), layout="constrained")
+    return ax
+
+
+def plot_history(results: SimulationResult | Sequence[tuple[str, SimulationResult]],
+                 name: str, *, ax: Any = None, marks: Iterable[tuple[float, float, str]] = (),
+                 title: str | None = None) -> Any:
+    """Time history of series ``name`` for one result or labelled results.
+
+    ``marks`` are (time s, value, label) points, e.g. the paper's Table 1 extremes.
+    """
+    ax = _axes(ax)
+    runs = [("exu_vbi", results)] if isinstance(results, SimulationResult) else list(results)
+    for label, res in runs:
+        ax.plot(res.time, res[name], lw=1.2, label=label)
+    for t, v, label in marks:
+        ax.plot([t], [v], "o", ms=6, mfc="none", mew=1.5, label=label)
+    unit = runs[0][1].units.get(name, "")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(f"{name.replace('_mm', '').replace('_', ' ')} [{unit}]")
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.grid(True, alpha=0.3)
+    if title:
+        ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8, loc="best")
+    return ax
+
+
+def plot_curve(x: np.ndarray, ys: Sequence[tuple[str, np.ndarray]], *, xlabel: str,
+               ylabel: str, ax: Any = None, title: str | None = None,
+               styles: Sequence[str] | None = None) -> Any:
+    """Several labelled curves y(x) on one axes (sweeps, envelopes)."""
+    ax = _axes(ax)
+    for k, (label, y) in enumerate(ys):
+        style = styles[k] if styles else "-"
+        ax.plot(x, y, style, lw=1.2, ms=3, label=label)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    if title:
+        ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8, loc="best")
+    return ax
+
+
+def save(ax: Any, path: str) -> None:
+    """Save the figure of ``ax`` as PNG and close it."""
+    import matplotlib.pyplot as plt
+
+    fig = ax.figure
+    fig.savefig(path, dpi=130)
+    plt.close(fig)

@@ -1,0 +1,58 @@
+"""Closed forms: flexibility, natural frequencies, static deflection under the parked lorry."""
+
+import numpy as np
+import pytest
+
+import exu_vbi as vbi
+from exu_vbi.analysis import largest_static_deflection, natural_frequencies, static_response
+from exu_vbi.beam import midspan_flexibility
+from exu_vbi.bridge import classical_matrices
+from exu_vbi.shapes import linear_load
+
+
+def test_midspan_flexibility_is_23_and_minus_9_over_1536():
+    b = vbi.paper_bridge()
+    F = midspan_flexibility(b)
+    ref = b.spans[0] ** 3 / (1536 * b.EI) * np.array([[23.0, -9.0], [-9.0, 23.0]])
+    # Hermite elements are exact for point loads at nodes: round-off only
+    assert F == pytest.approx(ref, rel=1e-10)
+
+
+def test_classical_frequencies_from_exudyn():
+    f = natural_frequencies(vbi.paper_bridge(), "2dof")
+    # VERIFICATION.md prints 4 decimals: half a unit of the last one
+    assert f == pytest.approx([3.7544, 5.6761], abs=5e-5)
+    M, K, _ = classical_matrices(vbi.paper_bridge())
+    closed = np.sqrt([(K[0, 0] - K[0, 1]) / M[0, 0], (K[0, 0] + K[0, 1]) / M[0, 0]]) / (2 * np.pi)
+    assert f == pytest.approx(closed, rel=1e-9)  # eigen solver round-off
+
+
+@pytest.mark.parametrize("distribution", ["sine", "linear"])
+def test_parked_vehicle_gives_K_inverse_F(distribution):
+    spec = vbi.RunSpec(model=vbi.ClassicalModel(load_distribution=distribution))
+    positions = np.array([2.0, 8.0, 17.55, 29.0, 33.0, 41.5, 52.0, 61.0, 64.0])
+    trav = static_response(spec, positions)  # Exudyn static solves, vehicle + bridge
+    p = spec.vehicle
+    G = np.array(p.static_wheel_loads)
+    _, K, _ = classical_matrices(spec.bridge)
+    l = spec.bridge.spans[0]  # noqa: E741
+    for X, w in zip(positions, trav.deflection):
+        F = np.zeros(2)
+        for off, g in zip(p.axle_offsets, G):
+            x = X - off
+            if 0 <= x < 2 * l:
+                j = int(x // l)
+                xi = x - j * l
+                phi = np.sin(np.pi * xi / l) if distribution == "sine" else linear_load(xi, l)
+                F[j] -= phi * g
+        ref = np.linalg.solve(K, F)
+        # the issue's 0.1 %, measured against the largest deflection of the traverse
+        assert np.abs(w - ref).max() <= 1e-3 * 1.1e-3, (X, w, ref)
+
+
+def test_largest_static_deflection_matches_verification():
+    w, x = largest_static_deflection(vbi.RunSpec())
+    assert w * 1e3 == pytest.approx(1.0933, abs=5e-5)  # VERIFICATION.md, 4 decimals
+    w_lin, _ = largest_static_deflection(
+        vbi.RunSpec(model=vbi.ClassicalModel(load_distribution="linear")))
+    assert w_lin * 1e3 == pytest.approx(1.0109, abs=5e-5)
