@@ -51,17 +51,13 @@ def static_response(spec: RunSpec, positions: np.ndarray) -> StaticTraverse:
     if model.bridge.n_coords > 60:
         ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     contact = model.contact
-    oC = model.coupling.object_index
     mids = np.array(spec.bridge.midspans)
     out = np.zeros((len(positions), len(mids)))
     idx, w, _, _ = model.bridge.shape.weights(mids)
     nodes = model.bridge.nodes
     for k, x in enumerate(positions):
         contact.x0 = float(x)
-        K, D, f = contact.dense(np.array([0.0]))
-        mbs.SetObjectParameter(oC, "stiffnessMatrix", K[0])
-        mbs.SetObjectParameter(oC, "dampingMatrix", D[0])
-        mbs.SetObjectParameter(oC, "forceVector", f[0])
+        model.coupling.set_at(mbs, 0.0)
         mbs.SolveStatic(ss)
         qb = np.concatenate([mbs.GetNodeOutput(n, exu.OutputVariableType.Coordinates)
                              for n in nodes])

@@ -4,6 +4,12 @@
   deflection v_j) and an ``ObjectGenericODE2`` with M = diag(mu l_j / 2),
   K = inverse of the continuous beam's mid-span flexibility matrix (the paper's k11, k12
   for two spans) and the damping of Eq. (1) read as D = 2 omega_b M.
+- FEM, Hermite (§2.2): the continuous Bernoulli-Euler beam meshed with two-node Hermite
+  elements (w, theta per node), assembled in NumPy (:mod:`exu_vbi.beam`), the support
+  deflections eliminated, and handed to one ``ObjectGenericODE2`` as sparse matrices.
+  Damping as in the 2-DOF model, mass proportional: D = 2 omega_b M, so every mode n has the
+  damping ratio omega_b/omega_n. ``n_modes > 0`` keeps the lowest modes only (mass
+  normalised: M = I, K = diag(omega_n^2), D = 2 omega_b I).
 """
 
 from __future__ import annotations
@@ -13,9 +19,9 @@ from typing import Any
 
 import numpy as np
 
-from .beam import midspan_flexibility
-from .params import BridgeModel, BridgeParams, ClassicalModel
-from .shapes import BridgeShape, ClassicalShape
+from .beam import mesh_beam, midspan_flexibility
+from .params import BridgeModel, BridgeParams, ClassicalModel, FemModel
+from .shapes import BridgeShape, ClassicalShape, HermiteShape, ModalShape
 
 
 @dataclass
@@ -57,7 +63,67 @@ def build_bridge(mbs: Any, bridge: BridgeParams, model: BridgeModel) -> BridgeHa
     """Add the bridge to ``mbs`` as ``model`` describes it."""
     if isinstance(model, ClassicalModel):
         return _build_classical(mbs, bridge, model)
+    if isinstance(model, FemModel):
+        if model.formulation == "ancf":
+            from .ancf import build_ancf
+
+            return build_ancf(mbs, bridge, model)
+        return _build_hermite(mbs, bridge, model)
     raise ValueError(f"bridge model {model!r} is not available")
+
+
+def _matrix(A: np.ndarray, sparse: bool) -> Any:
+    """A as an Exudyn MatrixContainer (sparse triplets of its nonzeros) or dense array."""
+    if not sparse:
+        return A
+    import exudyn as exu
+
+    r, c = np.nonzero(A)
+    m = exu.MatrixContainer()
+    m.SetWithSparseMatrix(np.column_stack([r, c, A[r, c]]).astype(float), A.shape[0],
+                          A.shape[1])
+    return m
+
+
+def _generic_bridge(mbs: Any, M: np.ndarray, K: np.ndarray, D: np.ndarray,
+                    sparse: bool) -> Any:
+    """One NodeGenericODE2 and one ObjectGenericODE2 carrying M, K, D; returns the node."""
+    from exudyn.itemInterface import NodeGenericODE2, ObjectGenericODE2
+
+    n = M.shape[0]
+    node = mbs.AddNode(NodeGenericODE2(name="bridge", referenceCoordinates=[0.0] * n,
+                                       initialCoordinates=[0.0] * n,
+                                       initialCoordinates_t=[0.0] * n,
+                                       numberOfODE2Coordinates=n))
+    mbs.AddObject(ObjectGenericODE2(name="bridge", nodeNumbers=[node],
+                                    massMatrix=_matrix(M, sparse),
+                                    stiffnessMatrix=_matrix(K, sparse),
+                                    dampingMatrix=_matrix(D, sparse)))
+    return node
+
+
+def fem_matrices(bridge: BridgeParams, model: FemModel) -> tuple[Any, np.ndarray, np.ndarray,
+                                                                   np.ndarray, BridgeShape]:
+    """Mesh, M, K, D on the bridge coordinates, and the contact shape of a FEM model."""
+    mesh = mesh_beam(bridge, model.elements_per_span)
+    M, K = mesh.M_free, mesh.K_free
+    shape: BridgeShape = HermiteShape(mesh, mesh.reduced, len(mesh.free))
+    if model.n_modes > 0:
+        n = min(model.n_modes, M.shape[0])
+        L = np.linalg.cholesky(M)
+        Li = np.linalg.inv(L)
+        lam, Y = np.linalg.eigh(Li @ K @ Li.T)
+        Phi = Li.T @ Y[:, :n]  # mass normalised: Phi^T M Phi = I
+        M, K = np.eye(n), np.diag(lam[:n])
+        shape = ModalShape(shape, Phi)
+    return mesh, M, K, 2.0 * bridge.omega_b * M, shape
+
+
+def _build_hermite(mbs: Any, bridge: BridgeParams, model: FemModel) -> BridgeHandle:
+    _, M, K, D, shape = fem_matrices(bridge, model)
+    node = _generic_bridge(mbs, M, K, D, sparse=model.n_modes == 0 and M.shape[0] > 20)
+    return BridgeHandle(params=bridge, model=model, shape=shape, nodes=[node],
+                        n_coords=M.shape[0], M=M, K=K, D=D, sensors=_sensors(mbs, [node]))
 
 
 def _sensors(mbs: Any, nodes: list[Any]) -> list[tuple[Any, Any]]:
@@ -75,16 +141,8 @@ def _sensors(mbs: Any, nodes: list[Any]) -> list[tuple[Any, Any]]:
 
 
 def _build_classical(mbs: Any, bridge: BridgeParams, model: ClassicalModel) -> BridgeHandle:
-    from exudyn.itemInterface import NodeGenericODE2, ObjectGenericODE2
-
     M, K, D = classical_matrices(bridge)
-    n = M.shape[0]
-    node = mbs.AddNode(NodeGenericODE2(name="bridge", referenceCoordinates=[0.0] * n,
-                                       initialCoordinates=[0.0] * n,
-                                       initialCoordinates_t=[0.0] * n,
-                                       numberOfODE2Coordinates=n))
-    mbs.AddObject(ObjectGenericODE2(name="bridge", nodeNumbers=[node], massMatrix=M,
-                                    stiffnessMatrix=K, dampingMatrix=D))
+    node = _generic_bridge(mbs, M, K, D, sparse=False)
     shape = ClassicalShape(bridge, model.load_distribution)
-    return BridgeHandle(params=bridge, model=model, shape=shape, nodes=[node], n_coords=n,
-                        M=M, K=K, D=D, sensors=_sensors(mbs, [node]))
+    return BridgeHandle(params=bridge, model=model, shape=shape, nodes=[node],
+                        n_coords=M.shape[0], M=M, K=K, D=D, sensors=_sensors(mbs, [node]))

@@ -123,6 +123,24 @@ class MovingContact:
         f = np.matmul(BdT, f0[..., None])[..., 0]
         return K, D, f
 
+    def triplets(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Sparse K_c and D_c as (T, E2, 3) arrays of (row, col, value), and f_c (T, nc).
+
+        Entries may repeat an index (Exudyn sums them) and may be zero; E2 = W * E * E.
+        """
+        J, B, colK, colD, f0 = self._pieces(t)
+        T, W, E = J.shape
+        rows = np.broadcast_to(J[..., :, None], (T, W, E, E)).reshape(T, -1)
+        cols = np.broadcast_to(J[..., None, :], (T, W, E, E)).reshape(T, -1)
+        kv = (-B[..., :, None] * colK[..., None, :]).reshape(T, -1)
+        dv = (-B[..., :, None] * colD[..., None, :]).reshape(T, -1)
+        f = np.zeros((T, self.nc))
+        np.add.at(f, (np.broadcast_to(np.arange(T)[:, None, None], J.shape), J),
+                  B * f0[..., None])
+        Kt = np.stack([rows, cols, kv], axis=-1).astype(float)
+        Dt = np.stack([rows, cols, dv], axis=-1).astype(float)
+        return Kt, Dt, f
+
     # -- tyre forces from a recorded state --------------------------------------------------
     def compression(self, t: np.ndarray, qb: np.ndarray, qb_t: np.ndarray, qv: np.ndarray,
                     qv_t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -154,27 +172,39 @@ class MovingContact:
 # -----------------------------------------------------------------------------------------
 # Exudyn side
 # -----------------------------------------------------------------------------------------
-class _StepTable:
-    """K_c, D_c, f_c tabulated on the step grid t_n = n*h, in chunks computed on demand."""
+SPARSE_ABOVE = 40  # coupling coordinates; above this the matrices go to Exudyn as triplets
 
-    def __init__(self, contact: MovingContact, h: float, chunk: int = 512) -> None:
+
+class _StepTable:
+    """K_c, D_c, f_c on the step grid t_n = n*h, in chunks computed on demand.
+
+    Dense tables hold (chunk, nc, nc) matrices; sparse ones (chunk, E2, 3) triplets that are
+    handed to Exudyn through two reused ``MatrixContainer`` objects.
+    """
+
+    def __init__(self, contact: MovingContact, h: float, sparse: bool, chunk: int = 512) -> None:
         self.contact = contact
         self.h = h
+        self.sparse = sparse
         self.chunk = chunk
         self.start = -1
         self.K = self.D = self.f = np.zeros((0, 0, 0))
 
+    def compute(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Matrices (dense or triplets) at the times t."""
+        return self.contact.triplets(t) if self.sparse else self.contact.dense(t)
+
     def fill(self, n: int) -> None:
         """Tabulate steps n ... n + chunk - 1."""
         self.start = n
-        self.K, self.D, self.f = self.contact.dense(self.h * np.arange(n, n + self.chunk))
+        self.K, self.D, self.f = self.compute(self.h * np.arange(n, n + self.chunk))
 
     def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """The matrices at time t (tabulated on the grid, computed directly off it)."""
         n_float = t / self.h
         n = int(round(n_float))
         if abs(n_float - n) > 1e-6:  # off the grid (a reduced step): compute directly
-            K, D, f = self.contact.dense(np.array([t]))
+            K, D, f = self.compute(np.array([t]))
             return K[0], D[0], f[0]
         if not (0 <= n - self.start < self.chunk) or self.start < 0:
             self.fill(n)
@@ -188,7 +218,40 @@ class ContactHandle:
 
     object_index: Any
     mode: str
-    table: _StepTable | None
+    sparse: bool
+    table: _StepTable
+
+    def set_at(self, mbs: Any, t: float) -> None:
+        """Write the coupling matrices at time t into the object (static solves).
+
+        Computed afresh (not from the table), so a changed ``contact.x0`` takes effect.
+        """
+        K, D, f = self.table.compute(np.array([t]))
+        _write(mbs, self.object_index, self.sparse, self.table.contact.nc, K[0], D[0], f[0])
+
+
+def _containers(sparse: bool, nc: int) -> tuple[Any, Any]:
+    import exudyn as exu
+
+    if not sparse:
+        return None, None
+    return exu.MatrixContainer(), exu.MatrixContainer()
+
+
+_MC: dict[int, tuple[Any, Any]] = {}
+
+
+def _write(mbs: Any, oC: Any, sparse: bool, nc: int, K: np.ndarray, D: np.ndarray,
+           f: np.ndarray) -> None:
+    """Set K_c, D_c, f_c of the coupling object (the slow path; the pre-step inlines it)."""
+    if sparse:
+        mK, mD = _MC.setdefault(nc, _containers(True, nc))
+        mK.SetWithSparseMatrix(K, nc, nc)
+        mD.SetWithSparseMatrix(D, nc, nc)
+        K, D = mK, mD
+    mbs.SetObjectParameter(oC, "stiffnessMatrix", K)
+    mbs.SetObjectParameter(oC, "dampingMatrix", D)
+    mbs.SetObjectParameter(oC, "forceVector", f)
 
 
 def attach_contact(mbs: Any, contact: MovingContact, nodes: list[Any], *, mode: str,
@@ -203,45 +266,64 @@ def attach_contact(mbs: Any, contact: MovingContact, nodes: list[Any], *, mode: 
     step
         Integration step in s (the grid of the ``ltv`` table).
     """
-    import exudyn as exu  # noqa: F401  (kept local: this module's NumPy part needs no Exudyn)
+    import exudyn as exu
     from exudyn.itemInterface import ObjectGenericODE2
 
+    if mode not in ("ltv", "force", "static"):
+        raise ValueError(f"contact mode must be one of 'ltv', 'force', 'static' (got {mode!r})")
     nc = contact.nc
-    K0, D0, f0 = contact.dense(np.array([0.0]))
-    zero = np.zeros((nc, nc))
-    if mode in ("ltv", "static"):
-        oC = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=zero,
-                                             stiffnessMatrix=K0[0], dampingMatrix=D0[0],
-                                             forceVector=f0[0]))
-        table = None
-        if mode == "ltv":
-            table = _StepTable(contact, step)
-
-            set_param = mbs.SetObjectParameter
-            inv_h = 1.0 / step
-
-            def pre_step(mbs_: Any, t: float) -> bool:
-                # Exudyn calls this with t = end of the coming step, where the implicit
-                # solvers evaluate the residual. Hot path inlined: it runs once a step and
-                # is most of a classical run's cost (see benchmarks/bench_single_run.py).
-                nf = t * inv_h
-                i = int(nf + 0.5) - table.start
-                if 0 <= i < table.chunk and table.start >= 0 and abs(nf - int(nf + 0.5)) < 1e-6:
-                    K, D, f = table.K[i], table.D[i], table.f[i]
-                else:
-                    K, D, f = table.at(t)
-                set_param(oC, "stiffnessMatrix", K)
-                set_param(oC, "dampingMatrix", D)
-                set_param(oC, "forceVector", f)
-                return True
-
-            mbs.SetPreStepUserFunction(pre_step)
-        return ContactHandle(oC, mode, table)
+    sparse = nc > SPARSE_ABOVE
+    table = _StepTable(contact, step, sparse)
     if mode == "force":
-        oC = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=zero,
+        mass = exu.MatrixContainer() if sparse else np.zeros((nc, nc))
+        if sparse:
+            mass.SetWithSparseMatrix(np.zeros((0, 3)), nc, nc)
+        oC = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=mass,
                                              forceUserFunction=stage_force(contact)))
-        return ContactHandle(oC, mode, None)
-    raise ValueError(f"contact mode must be one of 'ltv', 'force', 'static' (got {mode!r})")
+        return ContactHandle(oC, mode, sparse, table)
+
+    K0, D0, f0 = table.at(0.0)
+    if sparse:
+        mats = []
+        for trip in (np.zeros((0, 3)), K0, D0):
+            m = exu.MatrixContainer()
+            m.SetWithSparseMatrix(trip, nc, nc)
+            mats.append(m)
+        mass, Kin, Din = mats
+    else:
+        mass, Kin, Din = np.zeros((nc, nc)), K0, D0
+    oC = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=mass,
+                                         stiffnessMatrix=Kin, dampingMatrix=Din,
+                                         forceVector=f0))
+    handle = ContactHandle(oC, mode, sparse, table)
+    if mode == "static":
+        return handle
+
+    set_param = mbs.SetObjectParameter
+    inv_h = 1.0 / step
+    mK, mD = _containers(sparse, nc)
+
+    def pre_step(mbs_: Any, t: float) -> bool:
+        # Exudyn calls this with t = end of the coming step, where the implicit solvers
+        # evaluate the residual. Hot path inlined: it runs once a step and is most of a
+        # classical run's cost (see benchmarks/bench_single_run.py).
+        nf = t * inv_h
+        i = int(nf + 0.5) - table.start
+        if 0 <= i < table.chunk and table.start >= 0 and abs(nf - int(nf + 0.5)) < 1e-6:
+            K, D, f = table.K[i], table.D[i], table.f[i]
+        else:
+            K, D, f = table.at(t)
+        if sparse:
+            mK.SetWithSparseMatrix(K, nc, nc)
+            mD.SetWithSparseMatrix(D, nc, nc)
+            K, D = mK, mD
+        set_param(oC, "stiffnessMatrix", K)
+        set_param(oC, "dampingMatrix", D)
+        set_param(oC, "forceVector", f)
+        return True
+
+    mbs.SetPreStepUserFunction(pre_step)
+    return handle
 
 
 def stage_force(contact: MovingContact) -> Any:
