@@ -13,7 +13,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from .params import BridgeModel, BridgeParams, static_initial_state
+from .params import BridgeModel, BridgeParams
 from .spec import RunSpec
 
 
@@ -38,14 +38,17 @@ def static_response(spec: RunSpec, positions: np.ndarray) -> StaticTraverse:
     from .simulation import build  # late import: solve imports this module's users
 
     positions = np.atleast_1d(np.asarray(positions, dtype=float))
-    spec = replace(spec, initial_state=static_initial_state())
+    spec = replace(spec, initial_state="static")
     model = build(spec, static=True, position=float(positions[0]))
     mbs = model.mbs
     import exudyn as exu
 
     ss = exu.SimulationSettings()
     ss.staticSolver.verboseMode = 0
-    ss.staticSolver.newton.relativeTolerance = 1e-10
+    from .simulation import ANCF_NEWTON_RTOL
+
+    ancf = getattr(spec.model, "formulation", "") == "ancf"
+    ss.staticSolver.newton.relativeTolerance = ANCF_NEWTON_RTOL if ancf else 1e-10
     ss.solution.file.write = False
     ss.solution.sensors.active = False
     if model.bridge.n_coords > 60:
@@ -111,10 +114,10 @@ def natural_frequencies(bridge: BridgeParams, model: BridgeModel | str = "2dof",
     mbs = SC.AddSystem()
     handle = build_bridge(mbs, bridge, bridge_model_from_name(model))
     mbs.Assemble()
-    values, _ = mbs.ComputeODE2Eigenvalues(convert2Frequencies=True,
-                                           constrainedCoordinates=handle.constrained)
+    kw = {"constrainedCoordinates": handle.constrained, "ignoreAlgebraicEquations": True} \
+        if handle.constrained else {}
+    values, _ = mbs.ComputeODE2Eigenvalues(convert2Frequencies=True, **kw)
     values = np.sort(np.asarray(values))
-    values = values[values > 1e-6]  # drop rigid (axial) modes of an ANCF beam
     return values[:n]
 
 

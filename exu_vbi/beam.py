@@ -172,7 +172,7 @@ def mesh_at(bridge: BridgeParams, xs: np.ndarray) -> BeamMesh:
         idx = np.array([2 * n0, 2 * n0 + 1, 2 * n1, 2 * n1 + 1])
         K[np.ix_(idx, idx)] += hermite_stiffness(bridge.EI, L)
         M[np.ix_(idx, idx)] += hermite_mass(bridge.mu, L)
-    support_nodes = np.array([int(np.argmin(np.abs(xs - s))) for s in bridge.supports])
+    support_nodes = np.array([int(np.argmin(np.abs(xs - s))) for s in bridge.support_positions])
     fixed = 2 * support_nodes
     free = np.setdiff1d(np.arange(n_dof), fixed)
     reduced = -np.ones(n_dof, dtype=int)

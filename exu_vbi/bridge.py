@@ -51,6 +51,9 @@ class BridgeHandle:
 
 def classical_matrices(bridge: BridgeParams) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """M, K, D of the classical model (§2.1, §4.1) for any number of spans."""
+    if not bridge.fully_supported:
+        raise ValueError("the classical (2dof) model needs a support at both ends of every span "
+                         f"(bridge.supported = {bridge.supported}); use the fem model")
     m_b = bridge.mu * np.asarray(bridge.spans) / 2.0
     M = np.diag(m_b)
     K = np.linalg.inv(midspan_flexibility(bridge))

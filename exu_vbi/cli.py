@@ -73,6 +73,11 @@ def build_parser() -> argparse.ArgumentParser:
                      "or linear (the hat function of Eq. 2)")
     run.add_argument("--elements-per-span", type=_int("--elements-per-span"), default=None,
                      metavar="N", help="fem: elements per span (default 20)")
+    run.add_argument("--fem-formulation", default=None, metavar="NAME",
+                     help="fem: hermite (default; one sparse Exudyn object) or ancf "
+                     "(Exudyn's ANCFCable2D elements)")
+    run.add_argument("--modes", type=_int("--modes"), default=None, metavar="N",
+                     help="fem: keep only the lowest N modes (default 0: the full beam)")
     run.add_argument("--initial-state", default="paper", metavar="NAME",
                      help="vehicle initial state: paper (§5, default) or static")
     run.add_argument("--x0", type=_float("--x0"), default=0.0, metavar="M",
@@ -147,14 +152,16 @@ def _run(args: argparse.Namespace) -> int:
 
     name = args.bridge
     try:
+        fem_opts = {"elements_per_span": args.elements_per_span,
+                    "formulation": args.fem_formulation, "n_modes": args.modes}
+        fem_kw = {k: v for k, v in fem_opts.items() if v is not None}
         if name in ("2dof", "classical"):
-            if args.elements_per_span is not None:
-                raise UsageError("--elements-per-span applies to --bridge fem only")
+            if fem_kw:
+                raise UsageError("--elements-per-span, --fem-formulation and --modes apply to "
+                                 "--bridge fem only")
             model: object = ClassicalModel(load_distribution=args.load_distribution)
         elif name == "fem":
-            kw = {} if args.elements_per_span is None else {
-                "elements_per_span": args.elements_per_span}
-            model = FemModel(**kw)
+            model = FemModel(**fem_kw)
         else:
             raise UsageError(f"--bridge must be one of '2dof', 'fem' (got {name!r})")
         solver = SolverSettings(method=args.solver, step=args.step,
@@ -194,6 +201,7 @@ _CLI_NAMES = {"speed must": "--speed must", "step must": "--step must",
               "spectral_radius must": "--spectral-radius must",
               "t_end must": "--t-end must", "x0 must": "--x0 must",
               "elements_per_span must": "--elements-per-span must",
+              "formulation must": "--fem-formulation must", "n_modes must": "--modes must",
               "initial_state must": "--initial-state must"}
 
 

@@ -122,3 +122,95 @@ def solve_classical_scipy(*, bridge: BridgeParams, vehicle: Tatra815, state: Veh
     if not sol.success:
         raise RuntimeError(f"solve_ivp failed: {sol.message}")
     return ReferenceSolution(t=sol.t, r=sol.y[0:5].T, v=sol.y[5:7].T, nfev=int(sol.nfev))
+
+
+@dataclass
+class ModalReferenceSolution:
+    """Time (T,) s, vehicle r (T, 5), mid-span deflections w (T, n_spans) in m."""
+
+    t: np.ndarray
+    r: np.ndarray
+    w: np.ndarray
+    nfev: int
+
+
+def solve_modal_scipy(*, bridge: BridgeParams, vehicle: Tatra815, state: VehicleState,
+                      speed_kmh: float, t_end: float, t_eval: np.ndarray | None = None,
+                      n_modes: int = 12, elements_per_span: int = 20, rtol: float = 1e-6,
+                      atol: float = 1e-10, method: str = "RK45") -> ModalReferenceSolution:
+    """The FEM bridge reduced to ``n_modes`` modes, with Eq. (9)-(10), by ``solve_ivp``.
+
+    The beam's mass and stiffness come from :mod:`exu_vbi.beam` (parameter derivation only);
+    the modal coupling at the wheels uses the Hermite shape functions written out here.
+    Damping 2 omega_b per mode, as in exu_vbi's FEM model.
+    """
+    from scipy.integrate import solve_ivp
+
+    from .beam import hermite_shape, mesh_beam
+
+    mesh = mesh_beam(bridge, elements_per_span)
+    Kf, Mf = mesh.K_free, mesh.M_free
+    Lc = np.linalg.cholesky(Mf)
+    Li = np.linalg.inv(Lc)
+    lam, Y = np.linalg.eigh(Li @ Kf @ Li.T)
+    Phi_free = Li.T @ Y[:, :n_modes]
+    Phi = np.zeros((mesh.n_dof, n_modes))
+    Phi[mesh.free] = Phi_free
+    om2 = lam[:n_modes]
+    xs = mesh.x
+    L_total = xs[-1]
+
+    def modal_rows(x: float) -> tuple[np.ndarray, np.ndarray]:
+        """Mode shapes and slopes at x (zeros off the bridge)."""
+        if not (0.0 <= x <= L_total):
+            return np.zeros(n_modes), np.zeros(n_modes)
+        e = min(max(int(np.searchsorted(xs, x, side="right")) - 1, 0), len(xs) - 2)
+        Le = xs[e + 1] - xs[e]
+        N, dN = hermite_shape(np.array((x - xs[e]) / Le), np.array(Le))
+        dofs = [2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3]
+        return N @ Phi[dofs], dN @ Phi[dofs]
+
+    p = vehicle
+    e_sp = speed_kmh / 3.6
+    s = p.a + p.b
+    G = (p.g * (p.m1 * p.b / s + p.m2), 0.5 * p.g * (p.m1 * p.a / s + p.m3),
+         0.5 * p.g * (p.m1 * p.a / s + p.m3))
+    offs = (0.0, s - p.c, s + p.c)
+    kt, bt = (p.k3, p.k4, p.k5), (p.b3, p.b4, p.b5)
+    cb = 2.0 * bridge.omega_b
+    nm = n_modes
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        r, rd = y[0:5], y[5 + nm:10 + nm]
+        q, qd = y[5:5 + nm], y[10 + nm:]
+        r1, r2, r3, r4, r5 = r
+        r1d, r2d, r3d, r4d, r5d = rd
+        wheel = (r3, r4 - p.c * r5, r4 + p.c * r5)
+        wheel_d = (r3d, r4d - p.c * r5d, r4d + p.c * r5d)
+        Fq = np.zeros(nm)
+        T = []
+        for i in range(3):
+            phi, dphi = modal_rows(e_sp * t - offs[i])
+            u, ud = phi @ q, phi @ qd + e_sp * (dphi @ q)
+            Ti = kt[i] * (wheel[i] - u) + bt[i] * (wheel_d[i] - ud)  # Eq. (10) without -G
+            T.append(Ti)
+            Fq += phi * (-G[i] + Ti)
+        s1 = p.k1 * (r1 - p.a * r2 - r3) + p.b1 * (r1d - p.a * r2d - r3d)
+        s2 = p.k2 * (r1 + p.b * r2 - r4) + p.b2 * (r1d + p.b * r2d - r4d)
+        rdd = np.array([-(s1 + s2) / p.m1, -(-p.a * s1 + p.b * s2) / p.I_y1,
+                        -(-s1 + T[0]) / p.m2, -(-s2 + T[1] + T[2]) / p.m3,
+                        -(-p.c * T[1] + p.c * T[2]) / p.I_y3])
+        qdd = Fq - cb * qd - om2 * q
+        return np.concatenate([rd, qd, rdd, qdd])
+
+    y0 = np.concatenate([state.r, np.zeros(nm), state.r_dot, np.zeros(nm)])
+    kw: dict[str, Any] = {"rtol": rtol, "atol": atol, "method": method}
+    if t_eval is not None:
+        kw["t_eval"] = t_eval
+    sol = solve_ivp(rhs, (0.0, t_end), y0, **kw)
+    if not sol.success:
+        raise RuntimeError(f"solve_ivp failed: {sol.message}")
+    mids = np.array(bridge.midspans)
+    rows = np.array([modal_rows(x)[0] for x in mids])  # (n_spans, n_modes)
+    w = sol.y[5:5 + nm].T @ rows.T
+    return ModalReferenceSolution(t=sol.t, r=sol.y[0:5].T, w=w, nfev=int(sol.nfev))

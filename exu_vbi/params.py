@@ -93,6 +93,7 @@ class BridgeParams:
     I: float = 2.4  # m^4, second moment of area  # noqa: E741
     omega_b: float = 0.1  # rad/s, damping circular frequency: damping force 2*omega_b*M*v_dot
     EA: float = 3.0e11  # N, axial stiffness (ANCF beam only; the paper gives no area, see README)
+    supported: tuple[bool, ...] | None = None  # -, vertical support at each span end; None: all
 
     def __post_init__(self) -> None:
         spans = self.spans
@@ -112,6 +113,15 @@ class BridgeParams:
         check_number("I", self.I, minimum=0.0, unit="m^4")
         check_number("omega_b", self.omega_b, minimum=0.0, strict=False, unit="rad/s")
         check_number("EA", self.EA, minimum=0.0, unit="N")
+        if self.supported is not None:
+            flags = tuple(self.supported)
+            if len(flags) != len(spans) + 1 or not all(isinstance(f, bool) for f in flags):
+                raise ValueError(f"supported must give true/false for each of the "
+                                 f"{len(spans) + 1} span ends (got {self.supported!r})")
+            if sum(flags) < 2:
+                raise ValueError("supported: the beam is unstable with fewer than two vertical "
+                                 f"supports (got {sum(flags)})")
+            object.__setattr__(self, "supported", flags)
 
     @property
     def EI(self) -> float:
@@ -130,6 +140,18 @@ class BridgeParams:
         for s in self.spans:
             x.append(x[-1] + s)
         return tuple(x)
+
+    @property
+    def support_positions(self) -> tuple[float, ...]:
+        """Positions in m of the span ends that carry a vertical support."""
+        if self.supported is None:
+            return self.supports
+        return tuple(x for x, f in zip(self.supports, self.supported) if f)
+
+    @property
+    def fully_supported(self) -> bool:
+        """True if every span end is supported (what the classical model needs)."""
+        return self.supported is None or all(self.supported)
 
     @property
     def midspans(self) -> tuple[float, ...]:
@@ -285,9 +307,59 @@ class Tatra815:
         return self.g * (self.m1 + self.m2 + self.m3)
 
 
+    @property
+    def gc_offset(self) -> float:
+        """Distance of the centre of gravity behind the front axle, m."""
+        return self.a
+
+
 def tatra_815() -> Tatra815:
     """Return the paper's Tatra 815 lorry, §4.2."""
     return Tatra815()
+
+
+@dataclass(frozen=True, kw_only=True)
+class MovingForce:
+    """A constant vertical force P moving over the bridge (Fryba's classic load, no DOFs).
+
+    It goes through the same moving-contact machinery as the lorry: one wheel with the static
+    load P and no tyre.
+    """
+
+    P: float = 100_000.0  # N, downward force
+
+    def __post_init__(self) -> None:
+        check_number("P", self.P, minimum=0.0, unit="N")
+
+    name = "force"
+    n_dof = 0
+
+    @property
+    def axle_offsets(self) -> tuple[float, ...]:
+        """One 'axle' at the reference point."""
+        return (0.0,)
+
+    @property
+    def static_wheel_loads(self) -> tuple[float, ...]:
+        """The force P, N."""
+        return (self.P,)
+
+    @property
+    def gc_offset(self) -> float:
+        """The load acts at the reference point."""
+        return 0.0
+
+    @property
+    def total_weight(self) -> float:
+        """The force P, N."""
+        return self.P
+
+
+Vehicle = Tatra815 | MovingForce
+VEHICLES: dict[str, type[Tatra815] | type[MovingForce]] = {
+    "tatra815": Tatra815,
+    "force": MovingForce,
+}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -329,7 +401,31 @@ def static_initial_state() -> VehicleState:
     return VehicleState()
 
 
-INITIAL_STATES = {"paper": paper_initial_state, "static": static_initial_state}
+INITIAL_STATES = ("paper", "static")
+
+
+def initial_state_for(vehicle: Vehicle, state: VehicleState | str | None) -> VehicleState:
+    """Resolve 'paper' (§5, Tatra 815 only), 'static', None (the vehicle's default) or a state.
+
+    The Tatra 815's default is the paper's §5 vibration; other load models start static.
+    """
+    n = vehicle.n_dof
+    if state is None:
+        state = "paper" if isinstance(vehicle, Tatra815) else "static"
+    if isinstance(state, str):
+        if state not in INITIAL_STATES:
+            raise ValueError(f"initial_state must be one of {', '.join(map(repr, INITIAL_STATES))}"
+                             f" or a VehicleState (got {state!r})")
+        if state == "paper":
+            if not isinstance(vehicle, Tatra815):
+                raise ValueError(f"initial_state 'paper' (§5) belongs to the Tatra 815; "
+                                 f"use 'static' for {vehicle.name!r}")
+            return paper_initial_state()
+        return VehicleState(r=(0.0,) * n, r_dot=(0.0,) * n)
+    if len(state.r) != n:
+        raise ValueError(f"initial_state must have {n} displacements for {vehicle.name!r} "
+                         f"(got {len(state.r)})")
+    return state
 
 
 # ---------------------------------------------------------------------------------------------

@@ -18,11 +18,11 @@ import numpy as np
 from . import __version__
 from .bridge import BridgeHandle, build_bridge
 from .contact import ContactHandle, MovingContact, attach_contact
-from .params import BridgeModel, BridgeParams, SolverSettings, Tatra815, VehicleState
+from .params import BridgeModel, BridgeParams, SolverSettings, Vehicle, VehicleState
 from .results import SimulationResult
 from .road import RoadProfile, SmoothRoad
 from .spec import RunSpec, n_steps
-from .vehicle import VehicleHandle, build_tatra, tatra_series
+from .vehicle import VehicleHandle, build_vehicle
 
 os.environ.setdefault("EXUDYN_NO_USER_SETTINGS", "1")  # ignore ~/.exudyn/config.json
 
@@ -63,8 +63,8 @@ def build(spec: RunSpec, *, static: bool = False, position: float | None = None)
     mbs = SC.AddSystem()
     bridge = build_bridge(mbs, spec.bridge, spec.model)
     x0 = spec.x0 if position is None else float(position)
-    vehicle = build_tatra(mbs, spec.vehicle, x0=x0, speed=spec.speed,
-                          state=spec.initial_state, static=static)
+    vehicle = build_vehicle(mbs, spec.vehicle, x0=x0, speed=spec.speed,
+                            state=spec.initial_state, static=static)  # type: ignore[arg-type]
     speed = 0.0 if static else spec.speed
     contact = MovingContact(bridge.shape, vehicle.wheels, vehicle.n_coords, speed, x0, spec.road)
     method = spec.solver.method
@@ -78,9 +78,17 @@ def build(spec: RunSpec, *, static: bool = False, position: float | None = None)
                  static=static, build_time=_time.perf_counter() - t0)
 
 
+ANCF_NEWTON_RTOL = 1e-6  # with a realistic EA, 1e-8 sits below round-off of the axial forces
+
+
 def simulation_settings(solver: SolverSettings, n: int, *, sparse: bool = False,
-                        solution_file: str | None = None) -> Any:
-    """Exudyn settings for ``n`` steps of ``solver.step`` (the only place that makes them)."""
+                        ancf: bool = False, solution_file: str | None = None) -> Any:
+    """Exudyn settings for ``n`` steps of ``solver.step`` (the only place that makes them).
+
+    ``ancf=True`` relaxes Newton's relative tolerance to 1e-6 (EXUDYN_NOTES.md: 1e-8 is not
+    reachable with the cable's axial stiffness and Exudyn then cuts the step endlessly;
+    1e-6 of the ~7e4 N predictor residual is below 0.1 N).
+    """
     import exudyn as exu
 
     ss = exu.SimulationSettings()
@@ -88,7 +96,8 @@ def simulation_settings(solver: SolverSettings, n: int, *, sparse: bool = False,
     ti.numberOfSteps = n
     ti.endTime = n * solver.step
     ti.verboseMode = 0
-    ti.newton.relativeTolerance = solver.newton_rtol
+    ti.newton.relativeTolerance = max(solver.newton_rtol, ANCF_NEWTON_RTOL) if ancf \
+        else solver.newton_rtol
     ti.newton.absoluteTolerance = 1e-8  # N per coordinate: ~1e-15 m of deflection; 1e-12 is below round-off
     # explicit solvers record every step; collect() interpolates onto the output grid
     ss.solution.sensors.writePeriod = solver.output_step if solver.implicit else 1e-12
@@ -134,20 +143,23 @@ def solve(model: Model, *, solution_file: str | None = None) -> SimulationResult
     solver = spec.solver
     mbs = model.mbs
     sparse = model.bridge.n_coords > 60
-    ss = simulation_settings(solver, model.n_steps, sparse=sparse, solution_file=solution_file)
+    ancf = getattr(spec.model, "formulation", "") == "ancf"
+    ss = simulation_settings(solver, model.n_steps, sparse=sparse, ancf=ancf,
+                             solution_file=solution_file)
     t0 = _time.perf_counter()
     import exudyn as exu
 
-    # Exudyn warns that Python user functions allocate memory at every explicit step
-    warn = exu.config.suppressWarnings
-    exu.config.suppressWarnings = not solver.implicit or warn
+    # Exudyn warns (on the console) that user functions allocate memory at every step: that
+    # is the moving contact, expected; failures are raised as SimulationError instead
+    warn, console = exu.config.suppressWarnings, exu.config.printToConsole
+    exu.config.suppressWarnings, exu.config.printToConsole = True, False
     try:
         ok = bool(mbs.SolveDynamic(ss, solverType=_solver_type(solver.method)))
         why = "" if ok else str(mbs.sys["dynamicSolver"].GetErrorString())
     except (RuntimeError, ValueError) as err:  # Exudyn's SolverError, ModelError
         ok, why = False, str(err).strip().splitlines()[0]
     finally:
-        exu.config.suppressWarnings = warn
+        exu.config.suppressWarnings, exu.config.printToConsole = warn, console
     if not ok:
         t_fail = float(mbs.sys["dynamicSolver"].it.currentTime)
         raise SimulationError(f"{solver.method} solver failed at t = {t_fail:.4f} s"
@@ -226,8 +238,9 @@ def collect(model: Model, *, grid: bool = False) -> SimulationResult:
         t = k * spec.solver.output_step  # Exudyn's time accumulates round-off over the steps
     vq = {k: a[:n] for k, a in vq.items()}
     vv = {k: a[:n] for k, a in vv.items()}
-    qv = np.hstack([vq["front_axle"], vq["bogie"]])
-    qv_t = np.hstack([vv["front_axle"], vv["bogie"]])
+    names = model.vehicle.coupling_names
+    qv = np.hstack([vq[k] for k in names]) if names else np.zeros((n, 0))
+    qv_t = np.hstack([vv[k] for k in names]) if names else np.zeros((n, 0))
 
     series: dict[str, np.ndarray] = {}
     units: dict[str, str] = {}
@@ -238,13 +251,13 @@ def collect(model: Model, *, grid: bool = False) -> SimulationResult:
         name = f"mid{j + 1}_mm"
         series[name], units[name] = 1e3 * w_mid[:, j], "mm"
         desc[name] = f"deflection at mid-span {j + 1}, x = {mids[j]:g} m (point {j + 1})"
-    for name, (vals, unit, d) in tatra_series(vq).items():
+    for name, (vals, unit, d) in model.vehicle.series(vq).items():
         series[name], units[name], desc[name] = vals, unit, d
     F = model.contact.tyre_forces(t, qb, qb_t, qv, qv_t)
-    for i, wname in enumerate(("F6_kN", "F7_kN", "F8_kN")):
+    for i, wname in enumerate(model.vehicle.force_names):
         series[wname], units[wname] = -1e-3 * F[:, i], "kN"
-        desc[wname] = (f"tyre contact force F_int,{6 + i} ({model.contact.wheels.names[i]} "
-                       "wheel), Eq. (10), up positive")
+        desc[wname] = (f"contact force of the {model.contact.wheels.names[i]} wheel on the "
+                       "road (F_int of Eq. 10), up positive")
     series["x_front_m"], units["x_front_m"] = model.contact.positions(t)[:, 0], "m"
     desc["x_front_m"] = "front axle position (bridge from 0 to its length)"
     message = ""
@@ -268,9 +281,9 @@ def run_metadata(spec: RunSpec) -> dict[str, Any]:
     return d
 
 
-def simulate(bridge: BridgeParams | None = None, vehicle: Tatra815 | None = None,
+def simulate(bridge: BridgeParams | None = None, vehicle: Vehicle | None = None,
              speed_kmh: float = 70.0, *, model: str | BridgeModel = "2dof",
-             initial_state: VehicleState | str = "paper",
+             initial_state: VehicleState | str | None = None,
              solver: SolverSettings | str | None = None, road: RoadProfile | None = None,
              x0: float = 0.0, t_end: float | None = None) -> SimulationResult:
     """Simulate one crossing of ``vehicle`` over ``bridge`` at ``speed_kmh``.
@@ -287,7 +300,8 @@ def simulate(bridge: BridgeParams | None = None, vehicle: Tatra815 | None = None
         Bridge model: ``'2dof'`` (classical, §2.1), ``'fem'``, or a model object such as
         ``ClassicalModel(load_distribution='linear')``.
     initial_state
-        ``'paper'`` (§5), ``'static'`` (equilibrium) or a :class:`VehicleState`.
+        ``'paper'`` (§5), ``'static'`` (equilibrium) or a :class:`VehicleState`; default
+        ``'paper'`` for the Tatra 815 and ``'static'`` for the other load models.
     solver
         :class:`SolverSettings` or a method name; default generalized-alpha, 1 ms.
     road
@@ -303,6 +317,8 @@ def simulate(bridge: BridgeParams | None = None, vehicle: Tatra815 | None = None
         Series ``mid1_mm``... (bridge), ``gc_mm``, ``front_axle_mm``, ``rear_axle_mm``,
         pitches, tyre forces ``F6_kN``..., ``x_front_m``.
     """
+    from .params import Tatra815
+
     spec = RunSpec(bridge=bridge or BridgeParams(), model=model, vehicle=vehicle or Tatra815(),
                    initial_state=initial_state,  # type: ignore[arg-type]
                    speed_kmh=speed_kmh, x0=x0, t_end=t_end,

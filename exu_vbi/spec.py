@@ -11,18 +11,19 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from .params import (
-    INITIAL_STATES,
+    VEHICLES,
     BridgeModel,
     BridgeParams,
     ClassicalModel,
     FemModel,
     SolverSettings,
     Tatra815,
+    Vehicle,
     VehicleState,
     as_dict,
     bridge_model_from_name,
     check_number,
-    paper_initial_state,
+    initial_state_for,
 )
 from .road import RoadProfile, SmoothRoad, road_from_dict
 
@@ -38,8 +39,8 @@ class RunSpec:
 
     bridge: BridgeParams = field(default_factory=BridgeParams)
     model: BridgeModel = field(default_factory=ClassicalModel)
-    vehicle: Tatra815 = field(default_factory=Tatra815)
-    initial_state: VehicleState = field(default_factory=paper_initial_state)
+    vehicle: Vehicle = field(default_factory=Tatra815)
+    initial_state: VehicleState | str | None = None  # None: §5 for the Tatra, else static
     speed_kmh: float = 70.0  # km/h, constant vehicle speed
     x0: float = 0.0  # m, front axle position at t = 0 (the bridge starts at x = 0)
     t_end: float | None = None  # s, end time; None: the last axle leaves the bridge
@@ -48,12 +49,11 @@ class RunSpec:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "model", bridge_model_from_name(self.model))
-        if isinstance(self.initial_state, str):
-            if self.initial_state not in INITIAL_STATES:
-                raise ValueError("initial_state must be one of "
-                                 f"{', '.join(map(repr, INITIAL_STATES))} or a VehicleState "
-                                 f"(got {self.initial_state!r})")
-            object.__setattr__(self, "initial_state", INITIAL_STATES[self.initial_state]())
+        if not isinstance(self.vehicle, tuple(VEHICLES.values())):
+            raise ValueError(f"vehicle must be one of {', '.join(map(repr, VEHICLES))} "
+                             f"(got {self.vehicle!r})")
+        object.__setattr__(self, "initial_state",
+                           initial_state_for(self.vehicle, self.initial_state))
         if isinstance(self.solver, str):
             object.__setattr__(self, "solver", SolverSettings(method=self.solver))  # type: ignore
         check_number("speed", self.speed_kmh, minimum=0.0, unit="km/h")
@@ -107,10 +107,10 @@ class RunSpec:
         name = m.pop("name")
         model: BridgeModel = ClassicalModel(**m) if name == "2dof" else FemModel(**m)
         v = dict(d["vehicle"])
-        v.pop("name", None)
+        vehicle = VEHICLES[v.pop("name", "tatra815")](**v)
         s = d["initial_state"]
         t_end = d.get("t_end")
-        return cls(bridge=BridgeParams(**b), model=model, vehicle=Tatra815(**v),
+        return cls(bridge=BridgeParams(**b), model=model, vehicle=vehicle,
                    initial_state=VehicleState(r=tuple(s["r"]), r_dot=tuple(s["r_dot"])),
                    speed_kmh=float(d["speed_kmh"]), x0=float(d.get("x0", 0.0)),
                    t_end=None if t_end is None else float(t_end),

@@ -1,4 +1,7 @@
-"""The Tatra 815 (§3, Fig. 2) built from Exudyn items.
+"""Vehicles built from Exudyn items: the Tatra 815 (§3, Fig. 2) and simple load models.
+
+Every vehicle hands its wheels to the one moving contact (:mod:`exu_vbi.contact`): a
+moving constant force is a wheel with a static load and no tyre; the Tatra 815 is:
 
 - body: ``ObjectRigidBody2D`` (bounce r1, pitch r2), at the centre of gravity;
 - front axle: ``ObjectMassPoint2D`` (r3);
@@ -17,13 +20,16 @@ counter-clockwise; the paper's pitch is r2 = -phi (the front goes down for r2 > 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from .contact import Wheels
-from .params import Tatra815, VehicleState
+from .params import MovingForce, Tatra815, Vehicle, VehicleState
+
+Series = dict[str, tuple[np.ndarray, str, str]]
 
 AXLE_HEIGHT = 0.6  # m, reference height of the axles above the road (drawing only)
 BODY_HEIGHT = 1.6  # m, reference height of the body's centre of gravity (drawing only)
@@ -33,17 +39,41 @@ BODY_HEIGHT = 1.6  # m, reference height of the body's centre of gravity (drawin
 class VehicleHandle:
     """The vehicle in an Exudyn system.
 
-    ``coupling_nodes`` carry the wheel coordinates the contact needs (``n_coords`` of them,
-    in node order); ``sensors`` maps node names to (coordinates, velocities) sensor indices.
+    ``coupling_nodes`` (named ``coupling_names``) carry the wheel coordinates the contact
+    needs (``n_coords`` of them, in node order); ``sensors`` maps node names to
+    (coordinates, velocities) sensor indices; ``series`` turns the recorded node coordinates
+    into named output series; ``force_names`` label the wheels' contact forces.
     """
 
-    params: Tatra815
+    params: Vehicle
     coupling_nodes: list[Any]
+    coupling_names: list[str]
     n_coords: int
     wheels: Wheels
     nodes: dict[str, Any]
+    force_names: tuple[str, ...]
+    series: Callable[[dict[str, np.ndarray]], Series]
     sensors: dict[str, tuple[Any, Any]] = field(default_factory=dict)
     x_constraints: list[Any] = field(default_factory=list)
+
+
+def build_vehicle(mbs: Any, vehicle: Vehicle, *, x0: float, speed: float,
+                  state: VehicleState, static: bool = False) -> VehicleHandle:
+    """Add ``vehicle`` to ``mbs``, its reference point (front axle) at x0 moving at ``speed``."""
+    if isinstance(vehicle, Tatra815):
+        return build_tatra(mbs, vehicle, x0=x0, speed=speed, state=state, static=static)
+    if isinstance(vehicle, MovingForce):
+        return build_force(vehicle)
+    raise ValueError(f"vehicle {vehicle!r} is not available")
+
+
+def build_force(p: MovingForce) -> VehicleHandle:
+    """A moving constant force: one wheel, no tyre, no Exudyn item of its own."""
+    wheels = Wheels(names=("force",), offset=np.zeros(1), k=np.zeros(1), c=np.zeros(1),
+                    G=np.array([p.P]), vidx=np.zeros((1, 0), dtype=int), vw=np.zeros((1, 0)))
+    return VehicleHandle(params=p, coupling_nodes=[], coupling_names=[], n_coords=0,
+                         wheels=wheels, nodes={}, force_names=("F_kN",),
+                         series=lambda q: {})
 
 
 def tatra_wheels(p: Tatra815) -> Wheels:
@@ -65,7 +95,7 @@ def tatra_wheels(p: Tatra815) -> Wheels:
 
 
 def build_tatra(mbs: Any, p: Tatra815, *, x0: float, speed: float, state: VehicleState,
-                static: bool = False, ground: Any = None) -> VehicleHandle:
+                static: bool = False) -> VehicleHandle:
     """Add the Tatra 815 to ``mbs`` with its front axle at x0 (m) moving at ``speed`` (m/s).
 
     ``static=True`` adds constraints on the horizontal coordinates (a static solve has no
@@ -81,15 +111,11 @@ def build_tatra(mbs: Any, p: Tatra815, *, x0: float, speed: float, state: Vehicl
         NodeRigidBody2D,
         ObjectConnectorCartesianSpringDamper,
         ObjectConnectorCoordinate,
-        ObjectGround,
         ObjectMassPoint2D,
         ObjectRigidBody2D,
         SensorNode,
     )
 
-    if len(state.r) != p.n_dof:
-        raise ValueError(f"initial state must have {p.n_dof} displacements r1..r5 for the "
-                         f"Tatra 815 (got {len(state.r)})")
     r, rd = state.r, state.r_dot
     e = 0.0 if static else speed
     s = p.s
@@ -127,11 +153,11 @@ def build_tatra(mbs: Any, p: Tatra815, *, x0: float, speed: float, state: Vehicl
         mm = mbs.AddMarker(MarkerBodyMass(bodyNumber=o))
         mbs.AddLoad(LoadMassProportional(markerNumber=mm, loadVector=[0, -p.g, 0]))
 
-    handle = VehicleHandle(params=p, coupling_nodes=[nF, nR], n_coords=5, wheels=tatra_wheels(p),
-                           nodes={"body": nB, "front_axle": nF, "bogie": nR})
+    handle = VehicleHandle(params=p, coupling_nodes=[nF, nR],
+                           coupling_names=["front_axle", "bogie"], n_coords=5,
+                           wheels=tatra_wheels(p), nodes={"body": nB, "front_axle": nF, "bogie": nR},
+                           force_names=("F6_kN", "F7_kN", "F8_kN"), series=tatra_series)
     if static:
-        if ground is None:
-            ground = mbs.AddObject(ObjectGround())
         nG = mbs.AddNode(exu.itemInterface.NodePointGround())
         mG = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nG, coordinate=0))
         for n in (nB, nF, nR):
@@ -147,7 +173,7 @@ def build_tatra(mbs: Any, p: Tatra815, *, x0: float, speed: float, state: Vehicl
     return handle
 
 
-def tatra_series(q: dict[str, np.ndarray]) -> dict[str, tuple[np.ndarray, str, str]]:
+def tatra_series(q: dict[str, np.ndarray]) -> Series:
     """Named output series of the Tatra 815 from node coordinates (T, n) by node name.
 
     Returns name -> (values, unit, description); deflections up positive, in mm as in the paper.

@@ -6,7 +6,7 @@ reaches the bridge. Expected: the bridge extremes within 1.5 % of the paper's cl
 (0.25-1.1 % with the sine load distribution), the vehicle extremes within 0.02 %.
 
 Run:  python models/table1_classical.py [--out DIR] [--load-distribution sine|linear]
-Writes DIR/table1_classical.csv and DIR/fig08.png ... DIR/fig12.png.
+Writes DIR/table1_classical.csv, DIR/fig08.png ... DIR/fig12.png and the run in DIR/run/.
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ import sys
 from pathlib import Path
 
 import exu_vbi as vbi
-from exu_vbi.paper import TABLE1
+from exu_vbi.paper import TABLE1, compare_table1, comparison_csv, format_comparison
 from exu_vbi.plots import FIGURE_POINTS, plot_history, save
 
 
@@ -35,18 +35,10 @@ def main(argv: list[str] | None = None) -> int:
     res.save(out / "run")
 
     # post-process: the table beside the paper's values
-    lines = ["quantity,exu_vbi_mm,exu_vbi_s,paper_mm,paper_s,diff_mm,diff_percent,diff_s"]
-    print(f"Table 1, classical model, 70 km/h ({args.load_distribution} load distribution)")
-    print(f"{'quantity':<16}{'exu_vbi [mm]':>13}{'t [s]':>8}{'paper [mm]':>12}{'t [s]':>9}"
-          f"{'diff [%]':>10}{'dt [s]':>9}")
-    for e in res.extremes():
-        pv, pt = TABLE1[e.quantity].classical
-        d, dp, dt = e.value - pv, 100 * (e.value - pv) / abs(pv), e.time - pt
-        print(f"{e.quantity:<16}{e.value:>13.6f}{e.time:>8.4f}{pv:>12.6f}{pt:>9.4f}"
-              f"{dp:>+10.3f}{dt:>+9.4f}")
-        lines.append(f"{e.quantity},{e.value:.6f},{e.time:.6f},{pv},{pt},{d:.6f},{dp:.4f},"
-                     f"{dt:.6f}")
-    (out / "table1_classical.csv").write_text("\n".join(lines) + "\n")
+    rows = compare_table1(res.extremes(), "classical")
+    print(format_comparison(rows, f"Table 1, classical model, 70 km/h "
+                                  f"({args.load_distribution} load distribution)"))
+    (out / "table1_classical.csv").write_text(comparison_csv(rows))
 
     # plot: Figs. 8-12 with the paper's extremes marked
     for fig, (name, title) in FIGURE_POINTS.items():

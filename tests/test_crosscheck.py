@@ -48,3 +48,19 @@ def test_road_unevenness_enters_with_its_convective_rate():
     assert np.abs(res["front_axle_mm"] - smooth["front_axle_mm"]).max() > 1.0
     for name, err in errs.items():
         assert err < 5e-5, (name, err)
+
+
+def test_modal_fem_matches_an_independent_scipy_modal_solution():
+    from exu_vbi.crosscheck import solve_modal_scipy
+
+    res = vbi.simulate(speed_kmh=70, model=vbi.FemModel(n_modes=6), solver="dopri5",
+                       t_end=0.8)
+    ref = solve_modal_scipy(bridge=vbi.paper_bridge(), vehicle=vbi.tatra_815(),
+                            state=vbi.paper_initial_state(), speed_kmh=70, t_end=res.time[-1],
+                            t_eval=res.time, n_modes=6, rtol=1e-9, atol=1e-12)
+    w = 1e3 * ref.w[:, 0]
+    # both integrate the same 6-mode equations to ~1e-7; a wrong shape-function mapping or
+    # convective term would be visible at 1e-3
+    assert np.abs(res["mid1_mm"] - w).max() / np.abs(w).max() < 1e-5
+    gc = 1e3 * ref.r[:, 0]
+    assert np.abs(res["gc_mm"] - gc).max() / np.abs(gc).max() < 1e-5
