@@ -15,7 +15,10 @@ from .params import (  # noqa: E402
     ClassicalModel,
     FemModel,
     MovingForce,
+    MovingMass,
+    QuarterCar,
     SolverSettings,
+    SprungMass,
     Tatra815,
     VehicleState,
     paper_bridge,
@@ -29,7 +32,8 @@ from .simulation import build, simulate, solve  # noqa: E402
 from .spec import RunSpec  # noqa: E402
 
 __all__ = [
-    "BridgeParams", "ClassicalModel", "FemModel", "MovingForce", "SolverSettings", "Tatra815", "VehicleState",
+    "BridgeParams", "ClassicalModel", "FemModel", "MovingForce", "MovingMass", "QuarterCar",
+    "SolverSettings", "SprungMass", "Tatra815", "VehicleState",
     "paper_bridge", "paper_initial_state", "static_initial_state", "tatra_815",
     "SimulationResult", "HarmonicRoad", "SmoothRoad", "TabulatedRoad", "RunSpec",
     "build", "simulate", "solve", "__version__",

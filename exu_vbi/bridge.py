@@ -49,15 +49,24 @@ class BridgeHandle:
         return np.einsum("np,tnp->tn", w, qb[:, idx])
 
 
-def classical_matrices(bridge: BridgeParams) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """M, K, D of the classical model (§2.1, §4.1) for any number of spans."""
+def classical_matrices(bridge: BridgeParams, stiffness: str = "flexibility"
+                       ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """M, K, D of the classical model (§2.1, §4.1) for any number of spans.
+
+    ``stiffness='flexibility'``: K = inverse of the mid-span flexibility matrix (the paper);
+    ``'galerkin'``: K = diag(pi^4 EI / (2 l_j^3)), the sine shape's energy.
+    """
     if not bridge.fully_supported:
         raise ValueError("the classical (2dof) model needs a support at both ends of every span "
                          f"(bridge.supported = {bridge.supported}); use the fem model")
-    m_b = bridge.mu * np.asarray(bridge.spans) / 2.0
+    spans = np.asarray(bridge.spans)
+    m_b = bridge.mu * spans / 2.0
     M = np.diag(m_b)
-    K = np.linalg.inv(midspan_flexibility(bridge))
-    K = 0.5 * (K + K.T)  # symmetric to round-off
+    if stiffness == "galerkin":
+        K = np.diag(np.pi**4 * bridge.EI / (2.0 * spans**3))
+    else:
+        K = np.linalg.inv(midspan_flexibility(bridge))
+        K = 0.5 * (K + K.T)  # symmetric to round-off
     D = 2.0 * bridge.omega_b * M
     return M, K, D
 
@@ -144,7 +153,7 @@ def _sensors(mbs: Any, nodes: list[Any]) -> list[tuple[Any, Any]]:
 
 
 def _build_classical(mbs: Any, bridge: BridgeParams, model: ClassicalModel) -> BridgeHandle:
-    M, K, D = classical_matrices(bridge)
+    M, K, D = classical_matrices(bridge, model.stiffness)
     node = _generic_bridge(mbs, M, K, D, sparse=False)
     shape = ClassicalShape(bridge, model.load_distribution)
     return BridgeHandle(params=bridge, model=model, shape=shape, nodes=[node],

@@ -12,8 +12,12 @@ unevenness), the compressive tyre force is F_i = G_i + k_i delta_i + c_i delta_i
 generalized force is +L_i F_i on the vehicle and -wf_i F_i on the bridge (Eq. 7; wf is the
 load distribution Phi_F). The paper's contact force (Eq. 10, up positive) is F_int = -F_i.
 
+A moving mass m riding rigidly on the surface (no tyre) adds its inertia: it loads the
+bridge with -wf m u'' where u'' = w.q_b'' + 2 e wx.q_b' + e^2 wxx.q_b (+ e^2 r''), i.e. a
+coupling mass matrix m wf w^T and the convective terms.
+
 The coupling is linear in the coordinates with coefficients that depend on time only:
-K_c(t) q + D_c(t) q' = f_c(t). It lives in one Exudyn ``ObjectGenericODE2`` over the bridge
+M_c(t) q'' + K_c(t) q + D_c(t) q' = f_c(t). It lives in one Exudyn ``ObjectGenericODE2`` over the bridge
 and wheel-carrying vehicle nodes, in one of two ways:
 
 - ``ltv`` (implicit solvers): a pre-step function writes K_c, D_c, f_c at the *end* of the
@@ -44,7 +48,8 @@ class Wheels:
     names : (W,) labels; offset : (W,) m behind the vehicle reference point (front axle);
     k : (W,) N/m; c : (W,) N s/m; G : (W,) N, static wheel loads (compression positive);
     vidx : (W, Q) indices into the vehicle coupling coordinates; vw : (W, Q) weights, so that
-    the wheel's vertical displacement is sum(vw * q_v[vidx]).
+    the wheel's vertical displacement is sum(vw * q_v[vidx]);
+    m : (W,) kg, a mass riding rigidly on the surface at the wheel (a moving mass), or None.
     """
 
     names: tuple[str, ...]
@@ -54,11 +59,17 @@ class Wheels:
     G: np.ndarray
     vidx: np.ndarray
     vw: np.ndarray
+    m: np.ndarray | None = None
 
     @property
     def count(self) -> int:
         """Number of wheels W."""
         return len(self.names)
+
+    @property
+    def has_mass(self) -> bool:
+        """True if a wheel carries a rigidly riding mass."""
+        return self.m is not None and bool(np.any(self.m > 0))
 
 
 class MovingContact:
@@ -103,43 +114,78 @@ class MovingContact:
             + wh.c[None, :] * e * self.road.slope(X)
         return J, B, colK, colD, f0
 
+    def _mass_pieces(self, t: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Bridge indices (T, W, P), rows m*wf and columns w, 2 e wx, e^2 wxx; and -e^2 r''.
+
+        The generalized force on the bridge is -(m wf) u'' with u'' = w.q'' + 2 e wx.q'
+        + e^2 wxx.q + e^2 r'' (shapes (T, W, P) and (T, W)).
+        """
+        wh = self.wheels
+        X = self.positions(t)
+        bidx, w, wx, wf = self.shape.weights(X)
+        wxx = self.shape.curvature(X)
+        m = wh.m[None, :, None]  # type: ignore[index]
+        e = self.speed
+        fm = -e * e * self.road.curvature(X)
+        return bidx, m * wf, w, 2.0 * e * wx, e * e * wxx, fm
+
     # -- coupling matrices -----------------------------------------------------------------
-    def dense(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """K_c (T, nc, nc), D_c (T, nc, nc) and f_c (T, nc) at times t."""
+    def dense(self, t: np.ndarray) -> tuple[np.ndarray, ...]:
+        """K_c, D_c (T, nc, nc), f_c (T, nc) at times t, and M_c (T, nc, nc) with masses."""
         J, B, colK, colD, f0 = self._pieces(t)
         T, W, _ = J.shape
         nc = self.nc
-        # flat index of (t, wheel, coordinate); J may repeat an index (zero-weight padding)
-        flat = ((np.arange(T)[:, None, None] * W + np.arange(W)[None, :, None]) * nc + J).ravel()
 
-        def scatter(vals: np.ndarray) -> np.ndarray:
-            # per wheel, a dense vector over the coupling coordinates: (T, W, nc)
+        def scatter(idx: np.ndarray, vals: np.ndarray) -> np.ndarray:
+            # per wheel a dense vector over the coupling coordinates: (T, W, nc); an index
+            # may repeat (zero-weight padding), so the values are summed
+            flat = ((np.arange(T)[:, None, None] * W + np.arange(W)[None, :, None]) * nc
+                    + idx).ravel()
             return np.bincount(flat, vals.ravel(), minlength=T * W * nc).reshape(T, W, nc)
 
-        Bd = scatter(B)
-        BdT = Bd.transpose(0, 2, 1)
-        K = -np.matmul(BdT, scatter(colK))
-        D = -np.matmul(BdT, scatter(colD))
+        BdT = scatter(J, B).transpose(0, 2, 1)
+        K = -np.matmul(BdT, scatter(J, colK))
+        D = -np.matmul(BdT, scatter(J, colD))
         f = np.matmul(BdT, f0[..., None])[..., 0]
-        return K, D, f
+        if not self.wheels.has_mass:
+            return K, D, f
+        Jb, Bm, cM, cD, cK, fm = self._mass_pieces(t)
+        BmT = scatter(Jb, Bm).transpose(0, 2, 1)
+        M = np.matmul(BmT, scatter(Jb, cM))
+        D += np.matmul(BmT, scatter(Jb, cD))
+        K += np.matmul(BmT, scatter(Jb, cK))
+        f += np.matmul(BmT, fm[..., None])[..., 0]
+        return K, D, f, M
 
-    def triplets(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Sparse K_c and D_c as (T, E2, 3) arrays of (row, col, value), and f_c (T, nc).
+    def triplets(self, t: np.ndarray) -> tuple[np.ndarray, ...]:
+        """Sparse K_c, D_c (and M_c with masses) as (T, E2, 3) arrays of (row, col, value).
 
-        Entries may repeat an index (Exudyn sums them) and may be zero; E2 = W * E * E.
+        f_c comes dense (T, nc). Entries may repeat an index (Exudyn sums them) or be zero.
         """
         J, B, colK, colD, f0 = self._pieces(t)
-        T, W, E = J.shape
-        rows = np.broadcast_to(J[..., :, None], (T, W, E, E)).reshape(T, -1)
-        cols = np.broadcast_to(J[..., None, :], (T, W, E, E)).reshape(T, -1)
-        kv = (-B[..., :, None] * colK[..., None, :]).reshape(T, -1)
-        dv = (-B[..., :, None] * colD[..., None, :]).reshape(T, -1)
+        T = J.shape[0]
+
+        def outer(idx: np.ndarray, rows_v: np.ndarray, cols_v: np.ndarray) -> np.ndarray:
+            E = idx.shape[-1]
+            shp = idx.shape[:2] + (E, E)
+            r = np.broadcast_to(idx[..., :, None], shp).reshape(T, -1)
+            c = np.broadcast_to(idx[..., None, :], shp).reshape(T, -1)
+            v = (rows_v[..., :, None] * cols_v[..., None, :]).reshape(T, -1)
+            return np.stack([r, c, v], axis=-1).astype(float)
+
+        Kt, Dt = outer(J, -B, colK), outer(J, -B, colD)
         f = np.zeros((T, self.nc))
-        np.add.at(f, (np.broadcast_to(np.arange(T)[:, None, None], J.shape), J),
-                  B * f0[..., None])
-        Kt = np.stack([rows, cols, kv], axis=-1).astype(float)
-        Dt = np.stack([rows, cols, dv], axis=-1).astype(float)
-        return Kt, Dt, f
+        ti = np.broadcast_to(np.arange(T)[:, None, None], J.shape)
+        np.add.at(f, (ti, J), B * f0[..., None])
+        if not self.wheels.has_mass:
+            return Kt, Dt, f
+        Jb, Bm, cM, cD, cK, fm = self._mass_pieces(t)
+        Mt = outer(Jb, Bm, cM)
+        Kt = np.concatenate([Kt, outer(Jb, Bm, cK)], axis=1)
+        Dt = np.concatenate([Dt, outer(Jb, Bm, cD)], axis=1)
+        np.add.at(f, (np.broadcast_to(np.arange(T)[:, None, None], Jb.shape), Jb),
+                  Bm * fm[..., None])
+        return Kt, Dt, f, Mt
 
     # -- tyre forces from a recorded state --------------------------------------------------
     def compression(self, t: np.ndarray, qb: np.ndarray, qb_t: np.ndarray, qv: np.ndarray,
@@ -163,10 +209,22 @@ class MovingContact:
 
     def tyre_forces(self, t: np.ndarray, qb: np.ndarray, qb_t: np.ndarray, qv: np.ndarray,
                     qv_t: np.ndarray) -> np.ndarray:
-        """Compressive tyre forces G + k delta + c delta' in N, shape (T, W)."""
+        """Compressive tyre forces G + k delta + c delta' in N, shape (T, W).
+
+        A rigidly riding mass adds m u'', with u the surface under it differentiated twice
+        along the record (central differences: second order in the output step).
+        """
         d, d_t = self.compression(t, qb, qb_t, qv, qv_t)
         wh = self.wheels
-        return wh.G[None] + wh.k[None] * d + wh.c[None] * d_t
+        F = wh.G[None] + wh.k[None] * d + wh.c[None] * d_t
+        if wh.has_mass and len(t) > 2:
+            X = self.positions(t)
+            bidx, w, _, _ = self.shape.weights(X)
+            u = np.sum(w * qb[np.arange(len(t))[:, None, None], bidx], -1) \
+                + self.road.elevation(X)
+            u_t = np.gradient(u, t, axis=0)
+            F = F + wh.m[None] * np.gradient(u_t, t, axis=0)  # type: ignore[index]
+        return F
 
 
 # -----------------------------------------------------------------------------------------
@@ -176,10 +234,11 @@ SPARSE_ABOVE = 40  # coupling coordinates; above this the matrices go to Exudyn 
 
 
 class _StepTable:
-    """K_c, D_c, f_c on the step grid t_n = n*h, in chunks computed on demand.
+    """The coupling matrices on the step grid t_n = n*h, in chunks computed on demand.
 
-    Dense tables hold (chunk, nc, nc) matrices; sparse ones (chunk, E2, 3) triplets that are
-    handed to Exudyn through two reused ``MatrixContainer`` objects.
+    An entry is (K_c, D_c, f_c) or, with a moving mass, (K_c, D_c, f_c, M_c): dense
+    (nc, nc) matrices, or (E2, 3) triplets for large couplings, which are handed to Exudyn
+    through reused ``MatrixContainer`` objects.
     """
 
     def __init__(self, contact: MovingContact, h: float, sparse: bool, chunk: int = 512) -> None:
@@ -188,28 +247,27 @@ class _StepTable:
         self.sparse = sparse
         self.chunk = chunk
         self.start = -1
-        self.K = self.D = self.f = np.zeros((0, 0, 0))
+        self.data: tuple[np.ndarray, ...] = ()
 
-    def compute(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def compute(self, t: np.ndarray) -> tuple[np.ndarray, ...]:
         """Matrices (dense or triplets) at the times t."""
         return self.contact.triplets(t) if self.sparse else self.contact.dense(t)
 
     def fill(self, n: int) -> None:
         """Tabulate steps n ... n + chunk - 1."""
         self.start = n
-        self.K, self.D, self.f = self.compute(self.h * np.arange(n, n + self.chunk))
+        self.data = self.compute(self.h * np.arange(n, n + self.chunk))
 
-    def at(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    def at(self, t: float) -> tuple[np.ndarray, ...]:
         """The matrices at time t (tabulated on the grid, computed directly off it)."""
         n_float = t / self.h
         n = int(round(n_float))
         if abs(n_float - n) > 1e-6:  # off the grid (a reduced step): compute directly
-            K, D, f = self.compute(np.array([t]))
-            return K[0], D[0], f[0]
+            return tuple(a[0] for a in self.compute(np.array([t])))
         if not (0 <= n - self.start < self.chunk) or self.start < 0:
             self.fill(n)
         i = n - self.start
-        return self.K[i], self.D[i], self.f[i]
+        return tuple(a[i] for a in self.data)
 
 
 @dataclass
@@ -226,32 +284,49 @@ class ContactHandle:
 
         Computed afresh (not from the table), so a changed ``contact.x0`` takes effect.
         """
-        K, D, f = self.table.compute(np.array([t]))
-        _write(mbs, self.object_index, self.sparse, self.table.contact.nc, K[0], D[0], f[0])
+        mats = tuple(a[0] for a in self.table.compute(np.array([t])))
+        _Writer(mbs, self.object_index, self.sparse, self.table.contact.nc)(*mats)
 
 
-def _containers(sparse: bool, nc: int) -> tuple[Any, Any]:
+class _Writer:
+    """Writes K_c, D_c, f_c (and M_c) into the coupling object."""
+
+    def __init__(self, mbs: Any, oC: Any, sparse: bool, nc: int) -> None:
+        import exudyn as exu
+
+        self.set = mbs.SetObjectParameter
+        self.oC = oC
+        self.sparse = sparse
+        self.nc = nc
+        self.mc = [exu.MatrixContainer() for _ in range(3)] if sparse else []
+
+    def __call__(self, K: np.ndarray, D: np.ndarray, f: np.ndarray,
+                 M: np.ndarray | None = None) -> None:
+        set_, oC = self.set, self.oC
+        if self.sparse:
+            nc = self.nc
+            self.mc[0].SetWithSparseMatrix(K, nc, nc)
+            self.mc[1].SetWithSparseMatrix(D, nc, nc)
+            K, D = self.mc[0], self.mc[1]
+            if M is not None:
+                self.mc[2].SetWithSparseMatrix(M, nc, nc)
+                M = self.mc[2]
+        set_(oC, "stiffnessMatrix", K)
+        set_(oC, "dampingMatrix", D)
+        set_(oC, "forceVector", f)
+        if M is not None:
+            set_(oC, "massMatrix", M)
+
+
+def _matrix(A: np.ndarray | None, sparse: bool, nc: int) -> Any:
+    """Initial matrix for the object: dense array or MatrixContainer of triplets."""
     import exudyn as exu
 
     if not sparse:
-        return None, None
-    return exu.MatrixContainer(), exu.MatrixContainer()
-
-
-_MC: dict[int, tuple[Any, Any]] = {}
-
-
-def _write(mbs: Any, oC: Any, sparse: bool, nc: int, K: np.ndarray, D: np.ndarray,
-           f: np.ndarray) -> None:
-    """Set K_c, D_c, f_c of the coupling object (the slow path; the pre-step inlines it)."""
-    if sparse:
-        mK, mD = _MC.setdefault(nc, _containers(True, nc))
-        mK.SetWithSparseMatrix(K, nc, nc)
-        mD.SetWithSparseMatrix(D, nc, nc)
-        K, D = mK, mD
-    mbs.SetObjectParameter(oC, "stiffnessMatrix", K)
-    mbs.SetObjectParameter(oC, "dampingMatrix", D)
-    mbs.SetObjectParameter(oC, "forceVector", f)
+        return np.zeros((nc, nc)) if A is None else A
+    m = exu.MatrixContainer()
+    m.SetWithSparseMatrix(np.zeros((0, 3)) if A is None else A, nc, nc)
+    return m
 
 
 def attach_contact(mbs: Any, contact: MovingContact, nodes: list[Any], *, mode: str,
@@ -266,7 +341,6 @@ def attach_contact(mbs: Any, contact: MovingContact, nodes: list[Any], *, mode: 
     step
         Integration step in s (the grid of the ``ltv`` table).
     """
-    import exudyn as exu
     from exudyn.itemInterface import ObjectGenericODE2
 
     if mode not in ("ltv", "force", "static"):
@@ -275,33 +349,29 @@ def attach_contact(mbs: Any, contact: MovingContact, nodes: list[Any], *, mode: 
     sparse = nc > SPARSE_ABOVE
     table = _StepTable(contact, step, sparse)
     if mode == "force":
-        mass = exu.MatrixContainer() if sparse else np.zeros((nc, nc))
-        if sparse:
-            mass.SetWithSparseMatrix(np.zeros((0, 3)), nc, nc)
-        oC = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=mass,
+        if contact.wheels.has_mass:
+            raise ValueError("solver: a moving mass needs an implicit solver "
+                             "('generalized_alpha' or 'newmark')")
+        oC = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes,
+                                             massMatrix=_matrix(None, sparse, nc),
                                              forceUserFunction=stage_force(contact)))
         return ContactHandle(oC, mode, sparse, table)
 
-    K0, D0, f0 = table.at(0.0)
-    if sparse:
-        mats = []
-        for trip in (np.zeros((0, 3)), K0, D0):
-            m = exu.MatrixContainer()
-            m.SetWithSparseMatrix(trip, nc, nc)
-            mats.append(m)
-        mass, Kin, Din = mats
-    else:
-        mass, Kin, Din = np.zeros((nc, nc)), K0, D0
-    oC = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=mass,
-                                         stiffnessMatrix=Kin, dampingMatrix=Din,
+    first = table.at(0.0)
+    K0, D0, f0 = first[:3]
+    M0 = first[3] if len(first) > 3 else None
+    oC = mbs.AddObject(ObjectGenericODE2(nodeNumbers=nodes, massMatrix=_matrix(M0, sparse, nc),
+                                         stiffnessMatrix=_matrix(K0, sparse, nc),
+                                         dampingMatrix=_matrix(D0, sparse, nc),
                                          forceVector=f0))
     handle = ContactHandle(oC, mode, sparse, table)
     if mode == "static":
         return handle
 
+    write = _Writer(mbs, oC, sparse, nc)
     set_param = mbs.SetObjectParameter
     inv_h = 1.0 / step
-    mK, mD = _containers(sparse, nc)
+    plain = not sparse and not contact.wheels.has_mass
 
     def pre_step(mbs_: Any, t: float) -> bool:
         # Exudyn calls this with t = end of the coming step, where the implicit solvers
@@ -310,16 +380,15 @@ def attach_contact(mbs: Any, contact: MovingContact, nodes: list[Any], *, mode: 
         nf = t * inv_h
         i = int(nf + 0.5) - table.start
         if 0 <= i < table.chunk and table.start >= 0 and abs(nf - int(nf + 0.5)) < 1e-6:
-            K, D, f = table.K[i], table.D[i], table.f[i]
+            if plain:
+                K, D, f = table.data
+                set_param(oC, "stiffnessMatrix", K[i])
+                set_param(oC, "dampingMatrix", D[i])
+                set_param(oC, "forceVector", f[i])
+            else:
+                write(*(a[i] for a in table.data))
         else:
-            K, D, f = table.at(t)
-        if sparse:
-            mK.SetWithSparseMatrix(K, nc, nc)
-            mD.SetWithSparseMatrix(D, nc, nc)
-            K, D = mK, mD
-        set_param(oC, "stiffnessMatrix", K)
-        set_param(oC, "dampingMatrix", D)
-        set_param(oC, "forceVector", f)
+            write(*table.at(t))
         return True
 
     mbs.SetPreStepUserFunction(pre_step)

@@ -181,13 +181,18 @@ class ClassicalModel:
     (the consistent Galerkin choice) and reproduces the paper's Table 1; ``'linear'`` is the
     hat function Eq. (2) as the text writes it, which gives about 9 % smaller bridge extremes
     (see VERIFICATION.md). The stiffness matrix is the inverse of the continuous beam's
-    mid-span flexibility matrix, which gives the paper's k11, k12 for two spans.
+    mid-span flexibility matrix, which gives the paper's k11, k12 for two spans
+    (``stiffness='flexibility'``, the paper's §4.1). ``stiffness='galerkin'`` uses the sine
+    shape's own stiffness pi^4 EI / (2 l^3) per span instead (the "one-mode" model: exact
+    first frequency of a simply supported span, spans uncoupled).
     """
 
     load_distribution: LoadDistribution = "sine"
+    stiffness: Literal["flexibility", "galerkin"] = "flexibility"
 
     def __post_init__(self) -> None:
         check_choice("load_distribution", self.load_distribution, LOAD_DISTRIBUTIONS)
+        check_choice("stiffness", self.stiffness, ("flexibility", "galerkin"))
 
     name = "2dof"
 
@@ -355,10 +360,142 @@ class MovingForce:
         return self.P
 
 
-Vehicle = Tatra815 | MovingForce
-VEHICLES: dict[str, type[Tatra815] | type[MovingForce]] = {
+@dataclass(frozen=True, kw_only=True)
+class MovingMass:
+    """An unsprung mass m that moves on the bridge surface without losing contact.
+
+    Its inertia is included: it follows the deflection u(x(t), t) under it, so it loads the
+    bridge with m (g + d^2u/dt^2), the total derivative with its convective parts
+    2 e du/dx_dot and e^2 d^2u/dx^2. Needs an implicit solver.
+    """
+
+    m: float = 0.22  # kg, moving mass (default: the 220 g load of the lab test, §8)
+    g: float = G_ACC  # m/s^2
+
+    def __post_init__(self) -> None:
+        check_number("m", self.m, minimum=0.0, unit="kg")
+        check_number("g", self.g, minimum=0.0, strict=False, unit="m/s^2")
+
+    name = "moving_mass"
+    n_dof = 0
+
+    @property
+    def axle_offsets(self) -> tuple[float, ...]:
+        """One contact point at the reference point."""
+        return (0.0,)
+
+    @property
+    def static_wheel_loads(self) -> tuple[float, ...]:
+        """Its weight, N."""
+        return (self.m * self.g,)
+
+    @property
+    def gc_offset(self) -> float:
+        """The mass is at the reference point."""
+        return 0.0
+
+    @property
+    def total_weight(self) -> float:
+        """Its weight, N."""
+        return self.m * self.g
+
+
+@dataclass(frozen=True, kw_only=True)
+class SprungMass:
+    """A mass on a spring-damper (one-DOF quarter car), as in the VBI-2D verification case."""
+
+    m: float = 5_750.0  # kg
+    k: float = 1_595_000.0  # N/m
+    c: float = 0.0  # N s/m
+    g: float = G_ACC  # m/s^2
+
+    def __post_init__(self) -> None:
+        check_number("m", self.m, minimum=0.0, unit="kg")
+        check_number("k", self.k, minimum=0.0, unit="N/m")
+        check_number("c", self.c, minimum=0.0, strict=False, unit="N s/m")
+        check_number("g", self.g, minimum=0.0, strict=False, unit="m/s^2")
+
+    name = "sprung_mass"
+    n_dof = 1
+
+    @property
+    def axle_offsets(self) -> tuple[float, ...]:
+        """One wheel at the reference point."""
+        return (0.0,)
+
+    @property
+    def static_wheel_loads(self) -> tuple[float, ...]:
+        """Its weight, N."""
+        return (self.m * self.g,)
+
+    @property
+    def gc_offset(self) -> float:
+        """The mass is above the wheel."""
+        return 0.0
+
+    @property
+    def total_weight(self) -> float:
+        """Its weight, N."""
+        return self.m * self.g
+
+    @property
+    def frequency(self) -> float:
+        """Natural frequency on a rigid road, Hz."""
+        return math.sqrt(self.k / self.m) / (2 * math.pi)
+
+
+@dataclass(frozen=True, kw_only=True)
+class QuarterCar:
+    """A two-DOF quarter car: sprung mass on the suspension, unsprung mass on the tyre."""
+
+    m_s: float = 4_000.0  # kg, sprung (body) mass
+    m_u: float = 500.0  # kg, unsprung (axle) mass
+    k_s: float = 400_000.0  # N/m, suspension
+    c_s: float = 10_000.0  # N s/m, suspension damper
+    k_t: float = 1_750_000.0  # N/m, tyre
+    c_t: float = 0.0  # N s/m, tyre damping
+    g: float = G_ACC  # m/s^2
+
+    def __post_init__(self) -> None:
+        for nm in ("m_s", "m_u"):
+            check_number(nm, getattr(self, nm), minimum=0.0, unit="kg")
+        for nm in ("k_s", "k_t"):
+            check_number(nm, getattr(self, nm), minimum=0.0, unit="N/m")
+        for nm in ("c_s", "c_t"):
+            check_number(nm, getattr(self, nm), minimum=0.0, strict=False, unit="N s/m")
+        check_number("g", self.g, minimum=0.0, strict=False, unit="m/s^2")
+
+    name = "quarter_car"
+    n_dof = 2
+
+    @property
+    def axle_offsets(self) -> tuple[float, ...]:
+        """One wheel at the reference point."""
+        return (0.0,)
+
+    @property
+    def static_wheel_loads(self) -> tuple[float, ...]:
+        """Total weight on the tyre, N."""
+        return ((self.m_s + self.m_u) * self.g,)
+
+    @property
+    def gc_offset(self) -> float:
+        """Body above the wheel."""
+        return 0.0
+
+    @property
+    def total_weight(self) -> float:
+        """Total weight, N."""
+        return (self.m_s + self.m_u) * self.g
+
+
+Vehicle = Tatra815 | MovingForce | MovingMass | SprungMass | QuarterCar
+VEHICLES: dict[str, type] = {
     "tatra815": Tatra815,
     "force": MovingForce,
+    "moving_mass": MovingMass,
+    "sprung_mass": SprungMass,
+    "quarter_car": QuarterCar,
 }
 
 

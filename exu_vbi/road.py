@@ -26,6 +26,10 @@ class RoadProfile(Protocol):
         """dr/dx, dimensionless."""
         ...
 
+    def curvature(self, x: np.ndarray) -> np.ndarray:
+        """d^2r/dx^2 in 1/m (what an unsprung moving mass feels)."""
+        ...
+
     def to_dict(self) -> dict[str, object]:
         """Plain description for run.json."""
         ...
@@ -41,6 +45,10 @@ class SmoothRoad:
 
     def slope(self, x: np.ndarray) -> np.ndarray:
         """Zero slope."""
+        return np.zeros_like(np.asarray(x, dtype=float))
+
+    def curvature(self, x: np.ndarray) -> np.ndarray:
+        """Zero curvature."""
         return np.zeros_like(np.asarray(x, dtype=float))
 
     def to_dict(self) -> dict[str, object]:
@@ -79,6 +87,10 @@ class HarmonicRoad:
         k = 2 * np.pi / self.wavelength
         return np.where(self._on(x), self.amplitude * k * np.cos(k * (x - self.start)), 0.0)
 
+    def curvature(self, x: np.ndarray) -> np.ndarray:
+        """Curvature d^2r/dx^2."""
+        return -(2 * np.pi / self.wavelength) ** 2 * self.elevation(x)
+
     def to_dict(self) -> dict[str, object]:
         """Describe the profile."""
         return {"type": "harmonic", "amplitude": self.amplitude, "wavelength": self.wavelength,
@@ -116,6 +128,10 @@ class TabulatedRoad:
         seg = np.clip(np.searchsorted(xs, xa, side="right") - 1, 0, len(xs) - 2)
         s = (zs[seg + 1] - zs[seg]) / (xs[seg + 1] - xs[seg])
         return np.where((xa >= xs[0]) & (xa <= xs[-1]), s, 0.0)
+
+    def curvature(self, x: np.ndarray) -> np.ndarray:
+        """Zero between stations (the kinks at the stations are not resolved)."""
+        return np.zeros_like(np.asarray(x, dtype=float))
 
     def to_dict(self) -> dict[str, object]:
         """Describe the profile."""

@@ -39,6 +39,10 @@ class BridgeShape(Protocol):
         """Return [(idx, w, wx, wf), ...] at one position x (empty off the bridge)."""
         ...
 
+    def curvature(self, X: np.ndarray) -> np.ndarray:
+        """Weights wxx (..., P) of d^2w/dx^2 on the same ``idx`` as :meth:`weights`."""
+        ...
+
 
 def _span_of(bridge: BridgeParams, X: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Span index (clipped), local coordinate and on-bridge mask; spans are half-open."""
@@ -87,6 +91,13 @@ class ClassicalShape:
         wf = np.where(on, self._load(xi, l), 0.0)
         return j[..., None], w[..., None], wx[..., None], wf[..., None]
 
+    def curvature(self, X: np.ndarray) -> np.ndarray:
+        """d^2/dx^2 of the sine shape, -(pi/l)^2 sin(pi x/l)."""
+        X = np.asarray(X, dtype=float)
+        j, xi, on = _span_of(self.bridge, X)
+        l = self._spans[j]  # noqa: E741
+        return np.where(on, -(np.pi / l) ** 2 * np.sin(np.pi * xi / l), 0.0)[..., None]
+
     def point(self, x: float) -> list[tuple[int, float, float, float]]:
         """Scalar version of :meth:`weights`."""
         sup = self._sup
@@ -129,6 +140,16 @@ class HermiteShape:
         dN = np.where(keep, dN, 0.0)
         return np.where(keep, idx, 0), N, dN, N
 
+    def curvature(self, X: np.ndarray) -> np.ndarray:
+        """Second x-derivatives of the Hermite shape functions (linear within an element)."""
+        e, xi, on = self.mesh.locate(X)
+        L = self.mesh.x[e + 1] - self.mesh.x[e]
+        ddN = np.stack([(12 * xi - 6) / L**2, (6 * xi - 4) / L, (6 - 12 * xi) / L**2,
+                        (6 * xi - 2) / L], axis=-1)
+        dof, _, _ = self.mesh.interpolation(X)
+        keep = (self.dof_map[dof] >= 0) & on[..., None]
+        return np.where(keep, ddN, 0.0)
+
     def point(self, x: float) -> list[tuple[int, float, float, float]]:
         """Scalar version of :meth:`weights`."""
         xs = self._x
@@ -165,6 +186,11 @@ class ModalShape:
         out = [np.einsum("...p,...pm->...m", a, rows) for a in (w, wx, wf)]
         midx = np.broadcast_to(np.arange(self.n_coords), out[0].shape)
         return midx, out[0], out[1], out[2]
+
+    def curvature(self, X: np.ndarray) -> np.ndarray:
+        """Curvature weights through the modal basis."""
+        idx, _, _, _ = self.base.weights(X)
+        return np.einsum("...p,...pm->...m", self.base.curvature(X), self.Phi[idx])
 
     def point(self, x: float) -> list[tuple[int, float, float, float]]:
         """Scalar version of :meth:`weights` (P = n_modes entries)."""

@@ -82,12 +82,15 @@ ANCF_NEWTON_RTOL = 1e-6  # with a realistic EA, 1e-8 sits below round-off of the
 
 
 def simulation_settings(solver: SolverSettings, n: int, *, sparse: bool = False,
-                        ancf: bool = False, solution_file: str | None = None) -> Any:
+                        ancf: bool = False, varying_mass: bool = False,
+                        solution_file: str | None = None) -> Any:
     """Exudyn settings for ``n`` steps of ``solver.step`` (the only place that makes them).
 
     ``ancf=True`` relaxes Newton's relative tolerance to 1e-6 (EXUDYN_NOTES.md: 1e-8 is not
     reachable with the cable's axial stiffness and Exudyn then cuts the step endlessly;
-    1e-6 of the ~7e4 N predictor residual is below 0.1 N).
+    1e-6 of the ~7e4 N predictor residual is below 0.1 N). ``varying_mass=True`` (a moving
+    mass) makes Exudyn recompute the mass matrix each step: by default it reuses a constant
+    one and would ignore the coupling's.
     """
     import exudyn as exu
 
@@ -107,6 +110,7 @@ def simulation_settings(solver: SolverSettings, n: int, *, sparse: bool = False,
         ss.solution.file.binary = True
         ss.solution.file.writePeriod = solver.output_step
     ss.parallel.numberOfThreads = 1
+    ti.reuseConstantMassMatrix = not varying_mass
     ga = ti.generalizedAlpha
     ga.computeInitialAccelerations = True
     if solver.method == "generalized_alpha":
@@ -145,6 +149,7 @@ def solve(model: Model, *, solution_file: str | None = None) -> SimulationResult
     sparse = model.bridge.n_coords > 60
     ancf = getattr(spec.model, "formulation", "") == "ancf"
     ss = simulation_settings(solver, model.n_steps, sparse=sparse, ancf=ancf,
+                             varying_mass=model.contact.wheels.has_mass,
                              solution_file=solution_file)
     t0 = _time.perf_counter()
     import exudyn as exu

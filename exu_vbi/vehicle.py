@@ -27,7 +27,7 @@ from typing import Any
 import numpy as np
 
 from .contact import Wheels
-from .params import MovingForce, Tatra815, Vehicle, VehicleState
+from .params import MovingForce, MovingMass, QuarterCar, SprungMass, Tatra815, Vehicle, VehicleState
 
 Series = dict[str, tuple[np.ndarray, str, str]]
 
@@ -64,7 +64,101 @@ def build_vehicle(mbs: Any, vehicle: Vehicle, *, x0: float, speed: float,
         return build_tatra(mbs, vehicle, x0=x0, speed=speed, state=state, static=static)
     if isinstance(vehicle, MovingForce):
         return build_force(vehicle)
+    if isinstance(vehicle, MovingMass):
+        return build_moving_mass(vehicle)
+    if isinstance(vehicle, (SprungMass, QuarterCar)):
+        return build_sprung(mbs, vehicle, x0=x0, speed=speed, state=state, static=static)
     raise ValueError(f"vehicle {vehicle!r} is not available")
+
+
+def build_moving_mass(p: MovingMass) -> VehicleHandle:
+    """An unsprung mass riding on the surface: a wheel with its weight and its inertia."""
+    wheels = Wheels(names=("mass",), offset=np.zeros(1), k=np.zeros(1), c=np.zeros(1),
+                    G=np.array([p.m * p.g]), vidx=np.zeros((1, 0), dtype=int),
+                    vw=np.zeros((1, 0)), m=np.array([p.m]))
+    return VehicleHandle(params=p, coupling_nodes=[], coupling_names=[], n_coords=0,
+                         wheels=wheels, nodes={}, force_names=("F_kN",),
+                         series=lambda q: {})
+
+
+def build_sprung(mbs: Any, p: SprungMass | QuarterCar, *, x0: float, speed: float,
+                 state: VehicleState, static: bool) -> VehicleHandle:
+    """A one- or two-DOF quarter car of ``ObjectMassPoint2D`` and a spring-damper."""
+    import exudyn as exu
+    from exudyn.itemInterface import (
+        LoadMassProportional,
+        MarkerBodyMass,
+        MarkerBodyPosition,
+        MarkerNodeCoordinate,
+        NodePoint2D,
+        NodePointGround,
+        ObjectConnectorCartesianSpringDamper,
+        ObjectConnectorCoordinate,
+        ObjectMassPoint2D,
+    )
+
+    e = 0.0 if static else speed
+    r, rd = state.r, state.r_dot
+    g = p.g
+    if isinstance(p, SprungMass):
+        levels = [("mass", p.m, AXLE_HEIGHT)]
+        wheel_k, wheel_c, G = p.k, p.c, p.m * g
+    else:
+        levels = [("axle", p.m_u, AXLE_HEIGHT), ("body", p.m_s, BODY_HEIGHT)]
+        wheel_k, wheel_c, G = p.k_t, p.c_t, (p.m_s + p.m_u) * g
+    nodes: dict[str, Any] = {}
+    bodies = []
+    for k, (name, mass, height) in enumerate(levels):
+        n = mbs.AddNode(NodePoint2D(name=name, referenceCoordinates=[x0, height],
+                                    initialCoordinates=[0.0, r[k]],
+                                    initialVelocities=[e, rd[k]]))
+        o = mbs.AddObject(ObjectMassPoint2D(name=name, nodeNumber=n, mass=mass))
+        mm = mbs.AddMarker(MarkerBodyMass(bodyNumber=o))
+        mbs.AddLoad(LoadMassProportional(markerNumber=mm, loadVector=[0, -g, 0]))
+        nodes[name] = n
+        bodies.append(o)
+    if isinstance(p, QuarterCar):
+        m0 = mbs.AddMarker(MarkerBodyPosition(bodyNumber=bodies[0], localPosition=[0, 0, 0]))
+        m1 = mbs.AddMarker(MarkerBodyPosition(bodyNumber=bodies[1], localPosition=[0, 0, 0]))
+        S = p.m_s * g  # suspension preload: the reference configuration is the equilibrium
+        mbs.AddObject(ObjectConnectorCartesianSpringDamper(
+            name="suspension", markerNumbers=[m0, m1], stiffness=[0, p.k_s, 0],
+            damping=[0, p.c_s, 0], offset=[0, BODY_HEIGHT - AXLE_HEIGHT + S / p.k_s, 0]))
+    wheel_node = levels[0][0]
+    wheels = Wheels(names=("wheel",), offset=np.zeros(1), k=np.array([wheel_k]),
+                    c=np.array([wheel_c]), G=np.array([G]), vidx=np.array([[1]]),
+                    vw=np.array([[1.0]]))
+    names = [lv[0] for lv in levels]
+
+    def series(q: dict[str, np.ndarray]) -> Series:
+        return {f"{nm}_mm": (1e3 * q[nm][:, 1], "mm", f"vertical displacement of the {nm}")
+                for nm in names}
+
+    handle = VehicleHandle(params=p, coupling_nodes=[nodes[wheel_node]],
+                           coupling_names=[wheel_node], n_coords=2, wheels=wheels, nodes=nodes,
+                           force_names=("F_kN",), series=series)
+    if static:
+        nG = mbs.AddNode(NodePointGround())
+        mG = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=nG, coordinate=0))
+        for n in nodes.values():
+            mx = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n, coordinate=0))
+            handle.x_constraints.append(
+                mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[mG, mx])))
+    _add_sensors(mbs, handle)
+    return handle
+
+
+def _add_sensors(mbs: Any, handle: VehicleHandle) -> None:
+    """Coordinates and velocities of every vehicle node, stored in memory."""
+    import exudyn as exu
+    from exudyn.itemInterface import SensorNode
+
+    for name, n in handle.nodes.items():
+        handle.sensors[name] = tuple(
+            mbs.AddSensor(SensorNode(nodeNumber=n, storeInternal=True, writeToFile=False,
+                                     outputVariableType=ovt))
+            for ovt in (exu.OutputVariableType.Coordinates,
+                        exu.OutputVariableType.Coordinates_t))
 
 
 def build_force(p: MovingForce) -> VehicleHandle:
@@ -113,7 +207,6 @@ def build_tatra(mbs: Any, p: Tatra815, *, x0: float, speed: float, state: Vehicl
         ObjectConnectorCoordinate,
         ObjectMassPoint2D,
         ObjectRigidBody2D,
-        SensorNode,
     )
 
     r, rd = state.r, state.r_dot
@@ -164,12 +257,7 @@ def build_tatra(mbs: Any, p: Tatra815, *, x0: float, speed: float, state: Vehicl
             mx = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=n, coordinate=0))
             handle.x_constraints.append(
                 mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[mG, mx])))
-    for name, n in handle.nodes.items():
-        sq = mbs.AddSensor(SensorNode(nodeNumber=n, storeInternal=True, writeToFile=False,
-                                      outputVariableType=exu.OutputVariableType.Coordinates))
-        sv = mbs.AddSensor(SensorNode(nodeNumber=n, storeInternal=True, writeToFile=False,
-                                      outputVariableType=exu.OutputVariableType.Coordinates_t))
-        handle.sensors[name] = (sq, sv)
+    _add_sensors(mbs, handle)
     return handle
 
 
