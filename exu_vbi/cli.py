@@ -47,6 +47,48 @@ def _int(name: str):  # noqa: ANN202
     return conv
 
 
+def add_spec_options(p: argparse.ArgumentParser, *, speed: bool = True) -> None:
+    """Options that define a run (shared by ``run`` and ``sweep``); all default to None.
+
+    Precedence: a command-line option overrides the case file (``--case``) or preset, which
+    overrides the built-in defaults (the paper's bridge, the Tatra 815, 70 km/h).
+    """
+    p.add_argument("--case", metavar="FILE", help="a TOML case file (see models/cases/)")
+    p.add_argument("--preset", metavar="NAME",
+                   help="paper (default: §4 bridge, Tatra 815, 70 km/h) or lab (§8 model beam)")
+    p.add_argument("--bridge", metavar="MODEL",
+                   help="bridge model: 2dof (classical, §2.1; default) or fem (§2.2)")
+    if speed:
+        p.add_argument("--speed", type=_float("--speed"), metavar="KMH",
+                       help="vehicle speed in km/h (default 70)")
+    p.add_argument("--solver", help="generalized_alpha (default), newmark, dopri5 or rk44")
+    p.add_argument("--step", type=_float("--step"), metavar="S",
+                   help="integration step in s (default 0.001; dopri5: largest step, 0.01)")
+    p.add_argument("--output-step", type=_float("--output-step"), metavar="S",
+                   help="output period in s (default 0.001)")
+    p.add_argument("--spectral-radius", type=_float("--spectral-radius"), metavar="RHO",
+                   help="generalized-alpha spectral radius (default 0.9)")
+    p.add_argument("--load-distribution", metavar="NAME",
+                   help="2dof load distribution Phi_F: sine (default, reproduces Table 1) or "
+                   "linear (the hat function of Eq. 2)")
+    p.add_argument("--elements-per-span", type=_int("--elements-per-span"), metavar="N",
+                   help="fem: elements per span (default 20)")
+    p.add_argument("--fem-formulation", metavar="NAME",
+                   help="fem: hermite (default; one sparse Exudyn object) or ancf (Exudyn's "
+                   "ANCFCable2D elements)")
+    p.add_argument("--modes", type=_int("--modes"), metavar="N",
+                   help="fem: keep only the lowest N modes (default 0: the full beam)")
+    p.add_argument("--initial-state", metavar="NAME",
+                   help="vehicle initial state: paper (§5, the Tatra's default) or static")
+    p.add_argument("--x0", type=_float("--x0"), metavar="M",
+                   help="front axle position at t = 0 in m (default 0, the bridge start)")
+    p.add_argument("--t-end", type=_float("--t-end"), metavar="S",
+                   help="end time in s (default: the last axle leaves the bridge)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                   help="change one parameter, e.g. vehicle.m1=23000, bridge.E=3.6e10, "
+                   "bridge.spans=30,30 (repeatable; SI units as in exu_vbi.params)")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``exu-vbi``."""
     p = _Parser(prog="exu-vbi", description="Vehicle-bridge interaction on Exudyn: the Tatra "
@@ -54,40 +96,85 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     run = sub.add_parser("run", help="simulate one crossing and write history.csv, "
                          "extremes.csv, run.json")
-    run.add_argument("--bridge", default="2dof", metavar="MODEL",
-                     help="bridge model: 2dof (classical, §2.1) or fem (default 2dof)")
-    run.add_argument("--speed", type=_float("--speed"), default=70.0, metavar="KMH",
-                     help="vehicle speed in km/h (default 70)")
     run.add_argument("--out", required=True, metavar="DIR", help="output folder")
-    run.add_argument("--solver", default="generalized_alpha",
-                     help="generalized_alpha (default), newmark, dopri5 or rk44")
-    run.add_argument("--step", type=_float("--step"), default=None, metavar="S",
-                     help="integration step in s (default 0.001; dopri5: largest step, "
-                     "default 0.01)")
-    run.add_argument("--output-step", type=_float("--output-step"), default=None, metavar="S",
-                     help="output period in s (default 0.001)")
-    run.add_argument("--spectral-radius", type=_float("--spectral-radius"), default=0.9,
-                     metavar="RHO", help="generalized-alpha spectral radius (default 0.9)")
-    run.add_argument("--load-distribution", default="sine", metavar="NAME",
-                     help="2dof load distribution Phi_F: sine (default, reproduces Table 1) "
-                     "or linear (the hat function of Eq. 2)")
-    run.add_argument("--elements-per-span", type=_int("--elements-per-span"), default=None,
-                     metavar="N", help="fem: elements per span (default 20)")
-    run.add_argument("--fem-formulation", default=None, metavar="NAME",
-                     help="fem: hermite (default; one sparse Exudyn object) or ancf "
-                     "(Exudyn's ANCFCable2D elements)")
-    run.add_argument("--modes", type=_int("--modes"), default=None, metavar="N",
-                     help="fem: keep only the lowest N modes (default 0: the full beam)")
-    run.add_argument("--initial-state", default="paper", metavar="NAME",
-                     help="vehicle initial state: paper (§5, default) or static")
-    run.add_argument("--x0", type=_float("--x0"), default=0.0, metavar="M",
-                     help="front axle position at t = 0 in m (default 0, the bridge start)")
-    run.add_argument("--t-end", type=_float("--t-end"), default=None, metavar="S",
-                     help="end time in s (default: the last axle leaves the bridge)")
-    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                     help="change one parameter, e.g. vehicle.m1=23000, bridge.E=3.6e10, "
-                     "bridge.spans=30,30 (repeatable; SI units as in exu_vbi.params)")
+    add_spec_options(run)
+    run.add_argument("--measured", metavar="CSV",
+                     help="a measured record (time_s, deflection_mm) to align and compare "
+                     "with the simulation (writes measured.json)")
+    run.add_argument("--measured-series", default="mid1_mm", metavar="NAME",
+                     help="the simulated series the record is compared with (default mid1_mm)")
+    run.add_argument("--measured-sign", type=_float("--measured-sign"), default=1.0,
+                     metavar="+-1", help="-1 if the sensor reads downward deflections positive")
     return p
+
+
+def spec_from_args(args: argparse.Namespace) -> tuple[object, str | None]:
+    """The RunSpec the options describe (and a case file's sweep speeds, if any)."""
+    import dataclasses
+
+    from .case import load_case
+    from .params import ClassicalModel, FemModel, lab_beam
+    from .spec import RunSpec
+
+    speeds = None
+    try:
+        if args.case is not None and args.preset is not None:
+            raise UsageError("give --case or --preset, not both")
+        if args.case is not None:
+            case = load_case(args.case)
+            base, speeds = case.spec, case.speeds
+        elif args.preset in (None, "paper"):
+            base = RunSpec()
+        elif args.preset == "lab":
+            lab = lab_beam()
+            base = RunSpec(bridge=lab.bridge(), vehicle=lab.load(), speed_kmh=lab.speed_kmh)
+        else:
+            raise UsageError(f"--preset must be one of 'paper', 'lab' (got {args.preset!r})")
+
+        model = base.model
+        if args.bridge is not None:
+            if args.bridge in ("2dof", "classical"):
+                model = model if isinstance(model, ClassicalModel) else ClassicalModel()
+            elif args.bridge == "fem":
+                model = model if isinstance(model, FemModel) else FemModel()
+            else:
+                raise UsageError(f"--bridge must be one of '2dof', 'fem' (got {args.bridge!r})")
+        fem_opts = {"elements_per_span": args.elements_per_span,
+                    "formulation": args.fem_formulation, "n_modes": args.modes}
+        fem_kw = {k: v for k, v in fem_opts.items() if v is not None}
+        if fem_kw:
+            if not isinstance(model, FemModel):
+                raise UsageError("--elements-per-span, --fem-formulation and --modes apply to "
+                                 "--bridge fem only")
+            model = dataclasses.replace(model, **fem_kw)
+        if args.load_distribution is not None:
+            if not isinstance(model, ClassicalModel):
+                raise UsageError("--load-distribution applies to --bridge 2dof only")
+            model = dataclasses.replace(model, load_distribution=args.load_distribution)
+
+        solver = base.solver
+        if args.solver is not None and args.solver != solver.method:
+            # a new method starts from its own default step unless --step is given
+            solver = dataclasses.replace(solver, method=args.solver, step=None, output_step=None)
+        sol_kw = {k: v for k, v in (("step", args.step), ("output_step", args.output_step),
+                                    ("spectral_radius", args.spectral_radius)) if v is not None}
+        if "step" in sol_kw and args.output_step is None:
+            sol_kw["output_step"] = None
+        solver = dataclasses.replace(solver, **sol_kw)
+
+        bridge, vehicle = apply_settings(base.bridge, base.vehicle, args.set)
+        changes: dict[str, object] = {"model": model, "solver": solver, "bridge": bridge,
+                                      "vehicle": vehicle}
+        if getattr(args, "speed", None) is not None:
+            changes["speed_kmh"] = args.speed
+        for name in ("x0", "t_end"):
+            if getattr(args, name) is not None:
+                changes[name] = getattr(args, name)
+        changes["initial_state"] = args.initial_state if args.initial_state is not None \
+            else (base.initial_state if type(vehicle) is type(base.vehicle) else None)
+        return dataclasses.replace(base, **changes), speeds
+    except ValueError as err:
+        raise UsageError(_cli_names(str(err)))
 
 
 def apply_settings(bridge: object, vehicle: object, items: Sequence[str]) -> tuple[object, object]:
@@ -147,52 +234,59 @@ def _remove_empty(path: Path) -> None:
 
 
 def _run(args: argparse.Namespace) -> int:
-    from .params import BridgeParams, ClassicalModel, FemModel, SolverSettings, Tatra815
-    from .spec import RunSpec
+    spec, _ = spec_from_args(args)
+    record = None
+    if args.measured is not None:
+        from .measured import load_record
 
-    name = args.bridge
-    try:
-        fem_opts = {"elements_per_span": args.elements_per_span,
-                    "formulation": args.fem_formulation, "n_modes": args.modes}
-        fem_kw = {k: v for k, v in fem_opts.items() if v is not None}
-        if name in ("2dof", "classical"):
-            if fem_kw:
-                raise UsageError("--elements-per-span, --fem-formulation and --modes apply to "
-                                 "--bridge fem only")
-            model: object = ClassicalModel(load_distribution=args.load_distribution)
-        elif name == "fem":
-            model = FemModel(**fem_kw)
-        else:
-            raise UsageError(f"--bridge must be one of '2dof', 'fem' (got {name!r})")
-        solver = SolverSettings(method=args.solver, step=args.step,
-                                output_step=args.output_step,
-                                spectral_radius=args.spectral_radius)
-        bridge, vehicle = apply_settings(BridgeParams(), Tatra815(), args.set)
-        spec = RunSpec(bridge=bridge, model=model, vehicle=vehicle,  # type: ignore[arg-type]
-                       speed_kmh=args.speed, solver=solver,
-                       initial_state=args.initial_state, x0=args.x0, t_end=args.t_end)
-    except ValueError as err:
-        raise UsageError(_cli_names(str(err)))
+        try:
+            record = load_record(args.measured, sign=args.measured_sign)
+        except ValueError as err:
+            raise UsageError(f"--measured: {err}")
     out, created = _check_writable(args.out)
     from .simulation import build, solve
 
     try:
-        result = solve(build(spec))
+        result = solve(build(spec))  # type: ignore[arg-type]
+        extra = {}
+        if record is not None:
+            if args.measured_series not in result.series:
+                raise UsageError(f"--measured-series must be one of {', '.join(result.names)} "
+                                 f"(got {args.measured_series!r})")
+            extra["measured.json"] = _measured_json(record, result, args.measured_series)
     except BaseException:
         if created:
             _remove_empty(out)
         raise
-    result.save(out)
-    print(f"exu-vbi run: {spec.model.name} bridge, {spec.speed_kmh:g} km/h, "
-          f"{spec.solver.method}, {result.stats['steps']} steps in "
+    result.save(out, extra=extra)
+    s = spec  # type: ignore[assignment]
+    print(f"exu-vbi run: {s.model.name} bridge, {s.vehicle.name}, {s.speed_kmh:g} km/h, "
+          f"{s.solver.method}, {result.stats['steps']} steps in "
           f"{result.stats['solve_s']:.3f} s")
     print(f"{'quantity':<16}{'value [mm]':>14}{'time [s]':>12}")
     for e in result.extremes():
         print(f"{e.quantity:<16}{e.value:>14.6f}{e.time:>12.4f}")
+    if record is not None:
+        import json
+
+        c = json.loads(extra["measured.json"])
+        print(f"measured vs {args.measured_series}: shift {c['shift_s']:+.4f} s, RMS "
+              f"{c['rms_mm']:.4g} mm, peak {c['peak_measured_mm']:.4g} vs "
+              f"{c['peak_simulated_mm']:.4g} mm")
     if result.message:
         print(f"warning: {result.message}", file=sys.stderr)
-    print(f"wrote {out / 'history.csv'}, {out / 'extremes.csv'}, {out / 'run.json'}")
+    files = ["history.csv", "extremes.csv", "run.json"] + list(extra)
+    print("wrote " + ", ".join(str(out / f) for f in files))
     return 0 if result.success else 1
+
+
+def _measured_json(record: object, result: object, series: str) -> str:
+    import json
+
+    from .measured import compare
+
+    c = compare(record, result.time, result[series], series=series)  # type: ignore
+    return json.dumps({**c.to_dict(), "record": record.source}, indent=2) + "\n"  # type: ignore
 
 
 _CLI_NAMES = {"speed must": "--speed must", "step must": "--step must",

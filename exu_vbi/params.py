@@ -629,3 +629,72 @@ def _is_multiple(a: float, b: float) -> bool:
     """True if a is a whole multiple (>= 1) of b, to round-off."""
     r = a / b
     return round(r) >= 1 and abs(r - round(r)) < 1e-6
+
+
+# ---------------------------------------------------------------------------------------------
+# the laboratory model beam, §8
+# ---------------------------------------------------------------------------------------------
+LAB_SPEED = 0.70731  # m/s, the speed of the moving load in Fig. 16
+
+
+@dataclass(frozen=True, kw_only=True)
+class LabBeam:
+    """The laboratory model of §8: a steel two-span continuous beam under a 220 g moving mass.
+
+    The paper gives the spans (1.45 + 1.45 m), the cross-section "12 x 18 mm", the mass
+    (220 g) and the speed of Fig. 16 (0.70731 m/s). Everything else is an assumption, each a
+    parameter here: structural steel E = 210 GPa and 7850 kg/m^3; the section read as
+    width x height = 12 mm x 18 mm (bending about the 12 mm side: I = b h^3 / 12); a damping
+    ratio of 0.5 % in the first mode (omega_b = zeta * omega_1 with the model's D = 2 omega_b M);
+    the load is a mass that rides on the beam without bouncing (inertia included), towed at
+    constant speed from the rigid speeding-up path, over the beam, onto the braking path.
+    """
+
+    spans: tuple[float, ...] = (1.45, 1.45)  # m
+    width: float = 0.012  # m, section width b
+    height: float = 0.018  # m, section height h (vertical)
+    E: float = 210e9  # Pa, structural steel (assumed)
+    density: float = 7850.0  # kg/m^3 (assumed)
+    damping_ratio: float = 0.005  # -, first-mode damping ratio (assumed)
+    mass: float = 0.220  # kg, the moving load (§8)
+    speed: float = LAB_SPEED  # m/s (§8, Fig. 16)
+
+    def __post_init__(self) -> None:
+        for nm, unit in (("width", "m"), ("height", "m"), ("E", "Pa"), ("density", "kg/m^3"),
+                         ("mass", "kg"), ("speed", "m/s")):
+            check_number(nm, getattr(self, nm), minimum=0.0, unit=unit)
+        check_number("damping_ratio", self.damping_ratio, minimum=0.0, strict=False,
+                     maximum=1.0)
+        BridgeParams(spans=self.spans)  # validates the spans
+
+    @property
+    def I(self) -> float:  # noqa: E743
+        """Second moment of area b h^3 / 12, m^4."""
+        return self.width * self.height**3 / 12.0
+
+    @property
+    def mu(self) -> float:
+        """Mass per length, kg/m."""
+        return self.density * self.width * self.height
+
+    def bridge(self) -> BridgeParams:
+        """The beam as :class:`BridgeParams` (omega_b from the first-mode damping ratio)."""
+        l1 = self.spans[0]
+        omega1 = (math.pi / l1) ** 2 * math.sqrt(self.E * self.I / self.mu)
+        return BridgeParams(spans=self.spans, mu=self.mu, E=self.E, I=self.I,
+                            omega_b=self.damping_ratio * omega1,
+                            EA=self.E * self.width * self.height)
+
+    def load(self) -> MovingMass:
+        """The 220 g moving mass."""
+        return MovingMass(m=self.mass)
+
+    @property
+    def speed_kmh(self) -> float:
+        """The towing speed in km/h."""
+        return 3.6 * self.speed
+
+
+def lab_beam() -> LabBeam:
+    """The laboratory model beam of §8 with the assumptions stated in :class:`LabBeam`."""
+    return LabBeam()

@@ -97,13 +97,15 @@ class SimulationResult:
         raise KeyError(f"no extreme {quantity!r}")
 
     # -- files -----------------------------------------------------------------------------
-    def save(self, directory: str | os.PathLike[str]) -> Path:
-        """Write history.csv, extremes.csv and run.json into ``directory`` (created)."""
+    def save(self, directory: str | os.PathLike[str],
+             extra: dict[str, str] | None = None) -> Path:
+        """Write history.csv, extremes.csv, run.json (and ``extra`` files) into ``directory``."""
         target = Path(directory)
         files = {
             "history.csv": self._history_csv(),
             "extremes.csv": self._extremes_csv(),
             "run.json": json.dumps(self._run_json(), indent=2, default=_json_default) + "\n",
+            **(extra or {}),
         }
         write_files_atomically(target, files)
         return target

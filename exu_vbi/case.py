@@ -1,0 +1,345 @@
+"""Case files: a whole run (or sweep) in one TOML file, with units.
+
+::
+
+    [case]
+    name = "paper-70-fem"
+    description = "Table 1, FEM column"
+
+    [bridge]                 # preset = "paper" | "lab", then any field overrides it
+    preset = "paper"
+    spans = ["30 m", "30 m"] # a number is SI; a string "value unit" is converted
+    E = "38.5 GPa"           # or EI = "9.24e10 N m^2"
+
+    [model]
+    name = "fem"             # "2dof" | "fem"
+    elements_per_span = 20
+
+    [vehicle]
+    type = "tatra815"        # | "force" | "moving_mass" | "sprung_mass" | "quarter_car"
+    m1 = "22.95 t"
+
+    [run]
+    speed = "70 km/h"        # or speed_kmh = 70; a sweep: speeds = "5:130:1" (km/h)
+    initial_state = "paper"
+
+    [solver]
+    method = "generalized_alpha"
+    step = "1 ms"
+
+Unknown sections and keys, missing values and wrong units are errors that name the key.
+The Tatra 815 and the presets bring their own values; other vehicles need all of theirs.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any
+
+from .params import (
+    VEHICLES,
+    BridgeParams,
+    ClassicalModel,
+    FemModel,
+    SolverSettings,
+    Tatra815,
+    VehicleState,
+    lab_beam,
+)
+from .road import HarmonicRoad, SmoothRoad, TabulatedRoad
+from .spec import RunSpec
+
+
+class CaseError(ValueError):
+    """A case file is wrong; the message names the file and the key."""
+
+
+# unit symbol -> factor to SI, per dimension
+UNITS: dict[str, dict[str, float]] = {
+    "length": {"m": 1.0, "mm": 1e-3, "cm": 1e-2, "km": 1e3},
+    "mass": {"kg": 1.0, "g": 1e-3, "t": 1e3},
+    "force": {"N": 1.0, "kN": 1e3, "MN": 1e6},
+    "pressure": {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9, "N/m^2": 1.0, "N/mm^2": 1e6},
+    "area_moment": {"m^4": 1.0, "cm^4": 1e-8, "mm^4": 1e-12},
+    "bending_stiffness": {"N m^2": 1.0, "N*m^2": 1.0, "kN m^2": 1e3, "MN m^2": 1e6},
+    "mass_per_length": {"kg/m": 1.0, "t/m": 1e3},
+    "density": {"kg/m^3": 1.0, "t/m^3": 1e3, "g/cm^3": 1e3},
+    "stiffness": {"N/m": 1.0, "kN/m": 1e3, "MN/m": 1e6, "N/mm": 1e3, "kN/mm": 1e6},
+    "damping": {"N s/m": 1.0, "kg/s": 1.0, "kN s/m": 1e3, "N*s/m": 1.0},
+    "inertia": {"kg m^2": 1.0, "kg*m^2": 1.0, "t m^2": 1e3},
+    "angular_frequency": {"rad/s": 1.0, "1/s": 1.0},
+    "acceleration": {"m/s^2": 1.0},
+    "speed": {"m/s": 1.0, "km/h": 1 / 3.6},
+    "time": {"s": 1.0, "ms": 1e-3},
+    "dimensionless": {"": 1.0, "-": 1.0, "%": 1e-2},
+}
+
+BRIDGE_KEYS = {"spans": "length", "mu": "mass_per_length", "E": "pressure",
+               "I": "area_moment", "EI": "bending_stiffness", "omega_b": "angular_frequency",
+               "EA": "force", "supported": None}
+LAB_KEYS = {"width": "length", "height": "length", "density": "density",
+            "damping_ratio": "dimensionless", "mass": "mass"}
+_TATRA = {**{f"k{i}": "stiffness" for i in range(1, 6)}, **{f"b{i}": "damping" for i in range(1, 6)},
+          "m1": "mass", "m2": "mass", "m3": "mass", "I_y1": "inertia", "I_y3": "inertia",
+          "a": "length", "b": "length", "c": "length", "g": "acceleration"}
+VEHICLE_KEYS: dict[str, dict[str, str]] = {
+    "tatra815": _TATRA,
+    "force": {"P": "force"},
+    "moving_mass": {"m": "mass", "g": "acceleration"},
+    "sprung_mass": {"m": "mass", "k": "stiffness", "c": "damping", "g": "acceleration"},
+    "quarter_car": {"m_s": "mass", "m_u": "mass", "k_s": "stiffness", "k_t": "stiffness",
+                    "c_s": "damping", "c_t": "damping", "g": "acceleration"},
+}
+MODEL_KEYS = {"name", "load_distribution", "stiffness", "elements_per_span", "formulation",
+              "n_modes"}
+RUN_KEYS = {"speed": "speed", "speed_kmh": None, "speeds": None, "x0": "length",
+            "t_end": "time", "initial_state": None}
+SOLVER_KEYS = {"method": None, "step": "time", "output_step": "time",
+               "spectral_radius": "dimensionless", "rtol": "dimensionless",
+               "atol": "length", "newton_rtol": "dimensionless"}
+SECTIONS = {"case", "bridge", "model", "vehicle", "run", "solver", "road"}
+
+
+@dataclass(frozen=True)
+class Case:
+    """A loaded case: the run, and for sweeps the speeds (km/h) text, if any."""
+
+    name: str
+    description: str
+    spec: RunSpec
+    speeds: str | None
+    path: Path
+
+
+class _Reader:
+    """Reads values with units, naming ``file: [section] key`` in every error."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+
+    def fail(self, where: str, msg: str) -> CaseError:
+        return CaseError(f"{self.path.name}: {where}: {msg}")
+
+    def quantity(self, where: str, value: Any, dimension: str | None) -> float:
+        """A number (SI) or a string 'number unit' converted to SI."""
+        if isinstance(value, bool):
+            raise self.fail(where, f"must be a number (got {value!r})")
+        if isinstance(value, (int, float)):
+            return float(value)
+        if not isinstance(value, str) or dimension is None:
+            raise self.fail(where, f"must be a number (got {value!r})")
+        text = value.strip()
+        num, _, unit = text.partition(" ")
+        try:
+            x = float(num)
+        except ValueError:
+            raise self.fail(where, f"must be a number with a unit, e.g. '30 m' "
+                                   f"(got {value!r})")
+        unit = unit.strip()
+        table = UNITS[dimension]
+        if unit not in table:
+            raise self.fail(where, f"unit {unit!r} is not a {dimension.replace('_', ' ')} "
+                                   f"(use {', '.join(u for u in table if u) or 'no unit'})")
+        if not math.isfinite(x):
+            raise self.fail(where, f"must be finite (got {value!r})")
+        return x * table[unit]
+
+    def unknown(self, section: str, data: dict[str, Any], allowed: set[str]) -> None:
+        for key in data:
+            if key not in allowed:
+                raise self.fail(f"[{section}] {key}",
+                                f"unknown key; allowed: {', '.join(sorted(allowed))}")
+
+
+def load_case(path: str | Path) -> Case:
+    """Read a case file into a :class:`Case` (raises :class:`CaseError`)."""
+    path = Path(path)
+    try:
+        data = tomllib.loads(path.read_text())
+    except FileNotFoundError:
+        raise CaseError(f"{path}: no such case file")
+    except tomllib.TOMLDecodeError as err:
+        raise CaseError(f"{path.name}: not valid TOML ({err})")
+    rd = _Reader(path)
+    for sec in data:
+        if sec not in SECTIONS:
+            raise rd.fail(f"[{sec}]", f"unknown section; allowed: {', '.join(sorted(SECTIONS))}")
+    meta = data.get("case", {})
+    rd.unknown("case", meta, {"name", "description"})
+    try:
+        bridge, lab = _bridge(rd, data.get("bridge"))
+        model = _model(rd, data.get("model", {}))
+        vehicle = _vehicle(rd, data.get("vehicle"), lab)
+        run, speeds = _run(rd, data.get("run"), lab)
+        solver = _solver(rd, data.get("solver", {}))
+        road = _road(rd, data.get("road", {}), path)
+        spec = RunSpec(bridge=bridge, model=model, vehicle=vehicle, solver=solver, road=road,
+                       **run)
+    except CaseError:
+        raise
+    except ValueError as err:  # a value the dataclasses reject: name the file
+        raise CaseError(f"{path.name}: {err}")
+    return Case(name=str(meta.get("name", path.stem)), description=str(meta.get("description", "")),
+                spec=spec, speeds=speeds, path=path)
+
+
+def _bridge(rd: _Reader, d: dict[str, Any] | None) -> tuple[BridgeParams, Any]:
+    if d is None:
+        raise rd.fail("[bridge]", "missing section (give preset = \"paper\" or the beam)")
+    d = dict(d)
+    preset = d.pop("preset", None)
+    lab = None
+    if preset == "lab":
+        rd.unknown("bridge", d, set(BRIDGE_KEYS) | set(LAB_KEYS))
+        lab_kw = {k: rd.quantity(f"[bridge] {k}", d.pop(k), dim) for k, dim in LAB_KEYS.items()
+                  if k in d}
+        if "spans" in d:
+            lab_kw["spans"] = tuple(rd.quantity(f"[bridge] spans[{i}]", v, "length")
+                                    for i, v in enumerate(_list(rd, "spans", d.pop("spans"))))
+        if "E" in d:
+            lab_kw["E"] = rd.quantity("[bridge] E", d.pop("E"), "pressure")
+        from dataclasses import replace
+
+        lab = replace(lab_beam(), **lab_kw)
+        base = lab.bridge()
+    elif preset in (None, "paper"):
+        rd.unknown("bridge", d, set(BRIDGE_KEYS))
+        base = BridgeParams()
+        if preset is None:
+            need = ["spans", "mu", "omega_b"] + (["EI"] if "EI" in d else ["E", "I"])
+            for k in need:
+                if k not in d:
+                    raise rd.fail(f"[bridge] {k}", "missing (or give preset = \"paper\")")
+    else:
+        raise rd.fail("[bridge] preset", f"must be 'paper' or 'lab' (got {preset!r})")
+    kw: dict[str, Any] = {}
+    for k, v in d.items():
+        where = f"[bridge] {k}"
+        if k == "spans":
+            kw[k] = tuple(rd.quantity(f"{where}[{i}]", x, "length")
+                          for i, x in enumerate(_list(rd, k, v)))
+        elif k == "supported":
+            kw[k] = tuple(_list(rd, k, v))
+        elif k == "EI":
+            kw["E"], kw["I"] = rd.quantity(where, v, "bending_stiffness"), 1.0
+        else:
+            kw[k] = rd.quantity(where, v, BRIDGE_KEYS[k])
+    if "EI" in d and ("E" in d or "I" in d):
+        raise rd.fail("[bridge] EI", "give either EI or E and I, not both")
+    from dataclasses import replace
+
+    return replace(base, **kw), lab
+
+
+def _list(rd: _Reader, key: str, v: Any) -> list[Any]:
+    if not isinstance(v, list) or not v:
+        raise rd.fail(f"[bridge] {key}", f"must be a list (got {v!r})")
+    return v
+
+
+def _model(rd: _Reader, d: dict[str, Any]) -> ClassicalModel | FemModel:
+    rd.unknown("model", d, MODEL_KEYS)
+    d = dict(d)
+    name = d.pop("name", "2dof")
+    if name in ("2dof", "classical"):
+        allowed = {"load_distribution", "stiffness"}
+        cls: type = ClassicalModel
+    elif name == "fem":
+        allowed = {"elements_per_span", "formulation", "n_modes"}
+        cls = FemModel
+    else:
+        raise rd.fail("[model] name", f"must be '2dof' or 'fem' (got {name!r})")
+    for k in d:
+        if k not in allowed:
+            raise rd.fail(f"[model] {k}", f"does not apply to the {name} model")
+    return cls(**d)
+
+
+def _vehicle(rd: _Reader, d: dict[str, Any] | None, lab: Any) -> Any:
+    if d is None:
+        if lab is not None:
+            return lab.load()
+        raise rd.fail("[vehicle]", "missing section (give type = \"tatra815\" or a load model)")
+    d = dict(d)
+    kind = d.pop("type", None)
+    if kind is None:
+        raise rd.fail("[vehicle] type", f"missing; one of {', '.join(VEHICLES)}")
+    if kind not in VEHICLES:
+        raise rd.fail("[vehicle] type", f"must be one of {', '.join(VEHICLES)} (got {kind!r})")
+    cls = VEHICLES[kind]
+    dims = VEHICLE_KEYS[kind]
+    rd.unknown("vehicle", d, set(dims))
+    kw = {k: rd.quantity(f"[vehicle] {k}", v, dims[k]) for k, v in d.items()}
+    if kind == "moving_mass" and lab is not None:
+        kw.setdefault("m", lab.mass)
+    if cls is not Tatra815:  # the Tatra 815 is itself the paper's preset
+        for f in fields(cls):
+            if f.name != "g" and f.name not in kw:
+                raise rd.fail(f"[vehicle] {f.name}", f"missing for type {kind!r}")
+    return cls(**kw)
+
+
+def _run(rd: _Reader, d: dict[str, Any] | None, lab: Any) -> tuple[dict[str, Any], str | None]:
+    d = dict(d or {})
+    rd.unknown("run", d, set(RUN_KEYS))
+    out: dict[str, Any] = {}
+    speeds = d.pop("speeds", None)
+    if speeds is not None and not isinstance(speeds, str):
+        raise rd.fail("[run] speeds", "must be 'start:stop:step' or 'v1,v2,...' in km/h")
+    if "speed" in d and "speed_kmh" in d:
+        raise rd.fail("[run] speed", "give speed or speed_kmh, not both")
+    if "speed" in d:
+        # 12 digits: "70 km/h" -> 70, not 70.00000000000001 after m/s and back
+        out["speed_kmh"] = float(f"{3.6 * rd.quantity('[run] speed', d.pop('speed'), 'speed'):.12g}")
+    elif "speed_kmh" in d:
+        out["speed_kmh"] = rd.quantity("[run] speed_kmh", d.pop("speed_kmh"), None)
+    elif lab is not None:
+        out["speed_kmh"] = lab.speed_kmh
+    elif speeds is None:
+        raise rd.fail("[run] speed", "missing (or give speeds for a sweep)")
+    for k in ("x0", "t_end"):
+        if k in d:
+            out[k] = rd.quantity(f"[run] {k}", d.pop(k), RUN_KEYS[k])
+    if "initial_state" in d:
+        s = d.pop("initial_state")
+        if isinstance(s, dict):
+            rd.unknown("run.initial_state", s, {"r", "r_dot"})
+            out["initial_state"] = VehicleState(r=tuple(s.get("r", ())),
+                                                r_dot=tuple(s.get("r_dot", ())))
+        else:
+            out["initial_state"] = s
+    return out, speeds
+
+
+def _solver(rd: _Reader, d: dict[str, Any]) -> SolverSettings:
+    rd.unknown("solver", d, set(SOLVER_KEYS))
+    kw = {k: (v if SOLVER_KEYS[k] is None else rd.quantity(f"[solver] {k}", v, SOLVER_KEYS[k]))
+          for k, v in d.items()}
+    return SolverSettings(**kw)
+
+
+def _road(rd: _Reader, d: dict[str, Any], path: Path) -> Any:
+    d = dict(d)
+    kind = d.pop("type", "smooth")
+    if kind == "smooth":
+        rd.unknown("road", d, set())
+        return SmoothRoad()
+    if kind == "harmonic":
+        rd.unknown("road", d, {"amplitude", "wavelength", "start", "end"})
+        return HarmonicRoad(**{k: rd.quantity(f"[road] {k}", v, "length") for k, v in d.items()})
+    if kind == "tabulated":
+        rd.unknown("road", d, {"file"})
+        if "file" not in d:
+            raise rd.fail("[road] file", "missing: a CSV of x_m, elevation_mm")
+        import numpy as np
+
+        f = (path.parent / d["file"])
+        try:
+            arr = np.loadtxt(f, delimiter=",", skiprows=1, ndmin=2)
+        except OSError:
+            raise rd.fail("[road] file", f"cannot read {f}")
+        return TabulatedRoad(x=tuple(arr[:, 0]), z=tuple(1e-3 * arr[:, 1]))
+    raise rd.fail("[road] type", f"must be smooth, harmonic or tabulated (got {kind!r})")

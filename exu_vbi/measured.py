@@ -1,0 +1,141 @@
+"""A measured record beside a simulation (the form of Fig. 16): load, align in time, compare.
+
+A measured record is a CSV with a header and two columns, time in s and deflection in mm
+(up positive, as the simulation's; ``sign=-1`` flips a sensor that reads down positive).
+Its time origin is arbitrary (a trigger), so it is aligned to the simulation by the shift
+that minimises the RMS difference over the overlap: a coarse search over the admissible
+shifts, then a parabola through the best three. Reported: the shift, the RMS and largest
+differences over the overlap, and the two records' peaks.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Record:
+    """A measured time series: time (s) and deflection (mm)."""
+
+    time: np.ndarray
+    value: np.ndarray
+    source: str = ""
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Measured against simulated, after alignment (mm and s)."""
+
+    shift_s: float  # add to the measured times to put them on the simulation's clock
+    rms_mm: float
+    max_abs_diff_mm: float
+    peak_measured_mm: float
+    peak_measured_s: float
+    peak_simulated_mm: float
+    peak_simulated_s: float
+    overlap_s: float
+    series: str
+
+    @property
+    def peak_diff_mm(self) -> float:
+        """Simulated minus measured peak."""
+        return self.peak_simulated_mm - self.peak_measured_mm
+
+    def to_dict(self) -> dict[str, float | str]:
+        """Plain dict (with the peak difference) for JSON."""
+        d = asdict(self)
+        d["peak_diff_mm"] = self.peak_diff_mm
+        return d
+
+
+def load_record(path: str | Path, sign: float = 1.0) -> Record:
+    """Read a two-column CSV (time_s, deflection_mm) with a header row."""
+    path = Path(path)
+    try:
+        with open(path, newline="") as fh:
+            rows = list(csv.reader(fh))
+    except OSError as err:
+        raise ValueError(f"measured record {str(path)!r}: cannot read ({err.strerror})")
+    data = []
+    for i, row in enumerate(rows[1:], start=2):
+        if not row or all(not c.strip() for c in row):
+            continue
+        try:
+            t, v = float(row[0]), float(row[1])
+        except (ValueError, IndexError):
+            raise ValueError(f"measured record {path.name}, line {i}: needs two numbers, "
+                             f"time_s and deflection_mm (got {row!r})")
+        if not (math.isfinite(t) and math.isfinite(v)):
+            raise ValueError(f"measured record {path.name}, line {i}: values must be finite")
+        data.append((t, v))
+    if len(data) < 3:
+        raise ValueError(f"measured record {path.name}: needs at least 3 rows of data")
+    arr = np.array(data)
+    if np.any(np.diff(arr[:, 0]) <= 0):
+        raise ValueError(f"measured record {path.name}: times must increase")
+    return Record(time=arr[:, 0], value=sign * arr[:, 1], source=str(path))
+
+
+def _rms_at(shift: float, rec: Record, t: np.ndarray, y: np.ndarray) -> tuple[float, int]:
+    tm = rec.time + shift
+    inside = (tm >= t[0]) & (tm <= t[-1])
+    n = int(inside.sum())
+    if n < 3:
+        return math.inf, n
+    d = rec.value[inside] - np.interp(tm[inside], t, y)
+    return float(np.sqrt(np.mean(d * d))), n
+
+
+def compare(rec: Record, t: np.ndarray, y: np.ndarray, series: str = "mid1_mm",
+            max_shift: float | None = None, min_overlap: float = 0.5) -> Comparison:
+    """Align ``rec`` to the simulated series (t, y) and compare.
+
+    ``max_shift`` bounds the search (default: the simulation's duration);
+    ``min_overlap`` is the smallest overlap, as a fraction of the shorter record, that a
+    shift may leave.
+    """
+    t = np.asarray(t, dtype=float)
+    y = np.asarray(y, dtype=float)
+    span = t[-1] - t[0]
+    max_shift = span if max_shift is None else max_shift
+    dt = float(np.median(np.diff(t)))
+    lo = t[0] - rec.time[-1]
+    hi = t[-1] - rec.time[0]
+    lo, hi = max(lo, -max_shift), min(hi, max_shift)
+    need = min_overlap * min(span, rec.time[-1] - rec.time[0])
+    shifts = np.arange(lo, hi + dt, dt)
+    best, best_k = math.inf, -1
+    costs = np.full(len(shifts), math.inf)
+    for k, s in enumerate(shifts):
+        tm = rec.time + s
+        overlap = min(tm[-1], t[-1]) - max(tm[0], t[0])
+        if overlap < need:
+            continue
+        costs[k], _ = _rms_at(float(s), rec, t, y)
+        if costs[k] < best:
+            best, best_k = costs[k], k
+    if best_k < 0:
+        raise ValueError("measured record: no time shift leaves enough overlap with the "
+                         "simulation (is it the same test?)")
+    shift = float(shifts[best_k])
+    if 0 < best_k < len(shifts) - 1 and np.isfinite(costs[best_k - 1:best_k + 2]).all():
+        c0, c1, c2 = costs[best_k - 1:best_k + 2]
+        den = c0 - 2 * c1 + c2
+        if den > 0:
+            shift += 0.5 * dt * (c0 - c2) / den
+    rms, _ = _rms_at(shift, rec, t, y)
+    tm = rec.time + shift
+    inside = (tm >= t[0]) & (tm <= t[-1])
+    diff = rec.value[inside] - np.interp(tm[inside], t, y)
+    im = int(np.argmax(np.abs(rec.value)))
+    isim = int(np.argmax(np.abs(y)))
+    return Comparison(shift_s=shift, rms_mm=rms, max_abs_diff_mm=float(np.abs(diff).max()),
+                      peak_measured_mm=float(rec.value[im]),
+                      peak_measured_s=float(rec.time[im] + shift),
+                      peak_simulated_mm=float(y[isim]), peak_simulated_s=float(t[isim]),
+                      overlap_s=float(min(tm[-1], t[-1]) - max(tm[0], t[0])), series=series)

@@ -1,0 +1,91 @@
+"""Case files (TOML with units): every shipped case loads and runs; bad files name the key."""
+
+from pathlib import Path
+
+import pytest
+
+import exu_vbi as vbi
+from exu_vbi.case import CaseError, load_case
+from exu_vbi.cli import main
+
+CASES = sorted((Path(__file__).resolve().parents[1] / "models" / "cases").glob("*.toml"))
+
+
+def test_every_shipped_case_loads():
+    assert len(CASES) >= 10
+    for path in CASES:
+        case = load_case(path)
+        assert case.spec.speed_kmh > 0 and case.description, path.name
+
+
+def test_paper_case_is_the_paper_run():
+    case = load_case(CASES[0].parent / "paper_70kmh_2dof.toml")
+    assert case.spec == vbi.RunSpec(speed_kmh=70.0)  # the defaults are the paper's
+
+
+def test_units_are_converted():
+    lab = load_case(CASES[0].parent / "lab_fem.toml").spec
+    assert lab.vehicle.m == pytest.approx(0.220)  # "220 g"
+    assert lab.speed_kmh == pytest.approx(0.70731 * 3.6)  # "0.70731 m/s"
+    assert lab.bridge.I == pytest.approx(0.012 * 0.018**3 / 12)  # "12 mm" x "18 mm"
+    vb = load_case(CASES[0].parent / "vbi2d_sprung_mass.toml").spec
+    assert vb.vehicle.k == pytest.approx(1.595e6) and vb.bridge.E == pytest.approx(3.5e10)
+
+
+def _write(tmp_path, text):
+    p = tmp_path / "case.toml"
+    p.write_text(text)
+    return p
+
+
+GOOD = """
+[bridge]
+preset = "paper"
+[vehicle]
+type = "tatra815"
+[run]
+speed = "60 km/h"
+"""
+
+
+@pytest.mark.parametrize("edit,needle", [
+    (("[run]", "[runs]"), "[runs]: unknown section"),
+    (('speed = "60 km/h"', 'speed = "60 kg"'), "[run] speed: unit 'kg' is not a speed"),
+    (('speed = "60 km/h"', 'velocity = 3'), "[run] velocity: unknown key"),
+    (('speed = "60 km/h"', 'x0 = 0'), "[run] speed: missing"),
+    (('type = "tatra815"', 'type = "bus"'), "[vehicle] type: must be one of"),
+    (('type = "tatra815"', 'type = "tatra815"\nm1 = "-3 t"'), "m1 must be > 0"),
+    (('type = "tatra815"', 'type = "sprung_mass"\nm = "5 t"'), "[vehicle] k: missing"),
+    (('preset = "paper"', 'preset = "paper"\nE = "38.5 kN"'), "[bridge] E: unit 'kN' is not a pressure"),
+    (('preset = "paper"', 'spans = [30.0]'), "[bridge] mu: missing"),
+    (('preset = "paper"', 'preset = "truss"'), "[bridge] preset: must be"),
+    (('speed = "60 km/h"', 'speed = "fast"'), "must be a number with a unit"),
+])
+def test_bad_case_files_name_the_key(tmp_path, edit, needle):
+    p = _write(tmp_path, GOOD.replace(*edit))
+    with pytest.raises(CaseError) as err:
+        load_case(p)
+    assert needle in str(err.value) and "case.toml" in str(err.value)
+
+
+def test_cli_case_with_overrides(tmp_path, capsys):
+    out = tmp_path / "o"
+    p = _write(tmp_path, GOOD)
+    assert main(["run", "--case", str(p), "--speed", "40", "--bridge", "fem", "--t-end", "1",
+                 "--out", str(out)]) == 0
+    res = vbi.SimulationResult.load(out)
+    assert res.spec["speed_kmh"] == 40.0 and res.spec["model"]["name"] == "fem"
+    assert main(["run", "--case", str(tmp_path / "none.toml"), "--out", str(out / "x")]) == 2
+    assert "no such case file" in capsys.readouterr().err
+    bad = _write(tmp_path, GOOD.replace("[run]", "[runs]"))
+    assert main(["run", "--case", str(bad), "--out", str(tmp_path / "never")]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "unknown section" in err
+    assert not (tmp_path / "never").exists()
+
+
+@pytest.mark.parametrize("name", ["vbi2d_sprung_mass", "fryba_alpha_0p5", "lab_2dof"])
+def test_verification_cases_run_from_the_cli(tmp_path, name):
+    assert main(["run", "--case", str(CASES[0].parent / f"{name}.toml"),
+                 "--out", str(tmp_path / name)]) == 0
+    assert (tmp_path / name / "extremes.csv").exists()
