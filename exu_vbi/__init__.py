@@ -27,7 +27,7 @@ from .params import (  # noqa: E402
     tatra_815,
 )
 from .results import SimulationResult  # noqa: E402
-from .road import HarmonicRoad, SmoothRoad, TabulatedRoad  # noqa: E402
+from .road import HarmonicRoad, ISO8608Road, SmoothRoad, TabulatedRoad  # noqa: E402
 from .simulation import build, simulate, solve  # noqa: E402
 from .spec import RunSpec  # noqa: E402
 
@@ -35,6 +35,6 @@ __all__ = [
     "BridgeParams", "ClassicalModel", "FemModel", "MovingForce", "MovingMass", "QuarterCar",
     "SolverSettings", "SprungMass", "Tatra815", "VehicleState",
     "paper_bridge", "paper_initial_state", "static_initial_state", "tatra_815",
-    "SimulationResult", "HarmonicRoad", "SmoothRoad", "TabulatedRoad", "RunSpec",
+    "SimulationResult", "HarmonicRoad", "ISO8608Road", "SmoothRoad", "TabulatedRoad", "RunSpec",
     "build", "simulate", "solve", "__version__",
 ]

@@ -49,7 +49,7 @@ from .params import (
     VehicleState,
     lab_beam,
 )
-from .road import HarmonicRoad, SmoothRoad, TabulatedRoad
+from .road import HarmonicRoad, ISO8608Road, SmoothRoad, TabulatedRoad
 from .spec import RunSpec
 
 
@@ -342,4 +342,11 @@ def _road(rd: _Reader, d: dict[str, Any], path: Path) -> Any:
         except OSError:
             raise rd.fail("[road] file", f"cannot read {f}")
         return TabulatedRoad(x=tuple(arr[:, 0]), z=tuple(1e-3 * arr[:, 1]))
-    raise rd.fail("[road] type", f"must be smooth, harmonic or tabulated (got {kind!r})")
+    if kind == "iso8608":
+        rd.unknown("road", d, {"road_class", "seed", "n_min", "n_max", "n_waves", "start", "end"})
+        kw = {k: (v if k in ("road_class", "seed", "n_waves")
+                  else rd.quantity(f"[road] {k}", v, "length" if k in ("start", "end")
+                                   else "dimensionless")) for k, v in d.items()}
+        return ISO8608Road(**kw)
+    raise rd.fail("[road] type", "must be smooth, harmonic, tabulated or iso8608 "
+                                 f"(got {kind!r})")

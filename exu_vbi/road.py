@@ -138,6 +138,89 @@ class TabulatedRoad:
         return {"type": "tabulated", "x": list(self.x), "z": list(self.z)}
 
 
+ISO8608_GD0 = {"A": 16e-6, "B": 64e-6, "C": 256e-6, "D": 1024e-6, "E": 4096e-6}  # m^3
+
+
+@dataclass(frozen=True, kw_only=True)
+class ISO8608Road:
+    """A random road of ISO 8608 class A-E: one realization of its displacement PSD.
+
+    Gd(n) = Gd(n0) (n/n0)^-2 with n0 = 0.1 cycles/m and the class's geometric mean Gd(n0)
+    (16, 64, 256, 1024, 4096 e-6 m^3 for A-E); r(x) = sum_i a_i cos(2 pi n_i (x - start)
+    + phi_i) over n_waves equal bands of [n_min, n_max] (n_i their centres), phases uniform on
+    [0, 2 pi) from ``seed``. The amplitudes are a_i = sqrt(2 G_i) with G_i the PSD integrated
+    over band i (the textbook sqrt(2 Gd(n_i) dn) with the exact band integral: the midpoint
+    rule would lose 3 % of the variance to the steep n^-2 at low n), so the realization's
+    variance is exactly Gd(n0) n0^2 (1/n_min - 1/n_max): RMS 3.99, 7.99, 15.98, 31.96 mm for
+    A-D over 0.01-4 cycles/m (VERIFICATION.md §2). Zero outside [start, end]. A point tyre
+    sees every wavelength down to 1/n_max: keep n_max near 1/(contact length) for lorries.
+    """
+
+    road_class: str = "A"  # ISO 8608 class A-E
+    seed: int = 0  # random phases
+    n_min: float = 0.01  # cycles/m
+    n_max: float = 4.0  # cycles/m
+    n_waves: int = 400  # -
+    start: float = -50.0  # m
+    end: float = 200.0  # m
+
+    def __post_init__(self) -> None:
+        if self.road_class not in ISO8608_GD0:
+            raise ValueError(f"road_class must be one of {', '.join(ISO8608_GD0)} "
+                             f"(got {self.road_class!r})")
+        check_number("n_min", self.n_min, minimum=0.0, unit="cycles/m")
+        if not self.n_max > self.n_min:
+            raise ValueError(f"n_max must be > n_min ({self.n_min:g}) (got {self.n_max!r})")
+        if isinstance(self.n_waves, bool) or not isinstance(self.n_waves, int) or self.n_waves < 1:
+            raise ValueError(f"n_waves must be an integer >= 1 (got {self.n_waves!r})")
+        if not self.end > self.start:
+            raise ValueError(f"end must be > start ({self.start:g} m) (got {self.end!r})")
+
+    def _waves(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        edges = np.linspace(self.n_min, self.n_max, self.n_waves + 1)
+        n = 0.5 * (edges[1:] + edges[:-1])
+        band = ISO8608_GD0[self.road_class] * 0.1**2 * (1 / edges[:-1] - 1 / edges[1:])
+        amp = np.sqrt(2.0 * band)
+        phi = np.random.default_rng(self.seed).uniform(0.0, 2 * np.pi, self.n_waves)
+        return 2 * np.pi * n, amp, phi
+
+    def _sum(self, x: np.ndarray, derivative: int) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        k, amp, phi = self._waves()
+        arg = k * (x[..., None] - self.start) + phi
+        if derivative == 0:
+            val = np.cos(arg) @ amp
+        elif derivative == 1:
+            val = -np.sin(arg) @ (amp * k)
+        else:
+            val = -np.cos(arg) @ (amp * k * k)
+        return np.where((x >= self.start) & (x <= self.end), val, 0.0)
+
+    def elevation(self, x: np.ndarray) -> np.ndarray:
+        """Elevation in m."""
+        return self._sum(x, 0)
+
+    def slope(self, x: np.ndarray) -> np.ndarray:
+        """Slope dr/dx."""
+        return self._sum(x, 1)
+
+    def curvature(self, x: np.ndarray) -> np.ndarray:
+        """Curvature d^2r/dx^2 in 1/m."""
+        return self._sum(x, 2)
+
+    @property
+    def rms(self) -> float:
+        """The class's RMS elevation over [n_min, n_max], m (the realization's, exactly)."""
+        return float(np.sqrt(ISO8608_GD0[self.road_class] * 0.1**2
+                             * (1 / self.n_min - 1 / self.n_max)))
+
+    def to_dict(self) -> dict[str, object]:
+        """Describe the profile."""
+        return {"type": "iso8608", "road_class": self.road_class, "seed": self.seed,
+                "n_min": self.n_min, "n_max": self.n_max, "n_waves": self.n_waves,
+                "start": self.start, "end": self.end}
+
+
 def road_from_dict(d: dict[str, object] | None) -> RoadProfile:
     """Rebuild a road profile from its :meth:`to_dict` form."""
     if not d or d.get("type") == "smooth":
@@ -148,4 +231,7 @@ def road_from_dict(d: dict[str, object] | None) -> RoadProfile:
         return HarmonicRoad(**args)  # type: ignore[arg-type]
     if kind == "tabulated":
         return TabulatedRoad(x=tuple(args["x"]), z=tuple(args["z"]))  # type: ignore[arg-type]
-    raise ValueError(f"road type must be one of 'smooth', 'harmonic', 'tabulated' (got {kind!r})")
+    if kind == "iso8608":
+        return ISO8608Road(**args)  # type: ignore[arg-type]
+    raise ValueError("road type must be one of 'smooth', 'harmonic', 'tabulated', 'iso8608' "
+                     f"(got {kind!r})")

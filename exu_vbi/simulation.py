@@ -83,7 +83,7 @@ ANCF_NEWTON_RTOL = 1e-6  # with a realistic EA, 1e-8 sits below round-off of the
 
 def simulation_settings(solver: SolverSettings, n: int, *, sparse: bool = False,
                         ancf: bool = False, varying_mass: bool = False,
-                        solution_file: str | None = None) -> Any:
+                        load_scale: float = 1e5, solution_file: str | None = None) -> Any:
     """Exudyn settings for ``n`` steps of ``solver.step`` (the only place that makes them).
 
     ``ancf=True`` relaxes Newton's relative tolerance to 1e-6 (EXUDYN_NOTES.md: 1e-8 is not
@@ -101,7 +101,11 @@ def simulation_settings(solver: SolverSettings, n: int, *, sparse: bool = False,
     ti.verboseMode = 0
     ti.newton.relativeTolerance = max(solver.newton_rtol, ANCF_NEWTON_RTOL) if ancf \
         else solver.newton_rtol
-    ti.newton.absoluteTolerance = 1e-8  # N per coordinate: ~1e-15 m of deflection; 1e-12 is below round-off
+    # Newton's absolute floor, N per coordinate: 1e-9 of the vehicle's weight. It must sit
+    # above the round-off of a stiff beam's residual (3e-8 N for the paper's 20-element beam:
+    # a 1e-8 N floor made a 5 km/h FEM run crawl for 479 s); for the lorry it is 2.6e-4 N,
+    # 1e-12 m of bridge deflection
+    ti.newton.absoluteTolerance = 1e-9 * load_scale
     # explicit solvers record every step; collect() interpolates onto the output grid
     ss.solution.sensors.writePeriod = solver.output_step if solver.implicit else 1e-12
     ss.solution.file.write = solution_file is not None
@@ -150,6 +154,7 @@ def solve(model: Model, *, solution_file: str | None = None) -> SimulationResult
     ancf = getattr(spec.model, "formulation", "") == "ancf"
     ss = simulation_settings(solver, model.n_steps, sparse=sparse, ancf=ancf,
                              varying_mass=model.contact.wheels.has_mass,
+                             load_scale=float(np.sum(model.contact.wheels.G)),
                              solution_file=solution_file)
     t0 = _time.perf_counter()
     import exudyn as exu
