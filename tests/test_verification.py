@@ -1,6 +1,7 @@
 """The verification suite of models/verification.py (VERIFICATION.md §2), every check a test."""
 
 import importlib.util
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +12,7 @@ import exu_vbi as vbi
 _spec = importlib.util.spec_from_file_location(
     "verification", Path(__file__).resolve().parents[1] / "models" / "verification.py")
 ver = importlib.util.module_from_spec(_spec)
+sys.modules["verification"] = ver  # dataclasses look their module up there
 _spec.loader.exec_module(ver)
 
 
