@@ -62,8 +62,10 @@ def test_iso8608_class_rms():
         assert 1e3 * road.rms == pytest.approx(rms_mm, abs=0.005)  # VERIFICATION.md, 2 dp
         # one realization over 5 km (50 of its longest waves): within 1 % of the class RMS
         assert sampled == pytest.approx(rms_mm, rel=0.01)
-        slope = np.gradient(road.elevation(x), x)
-        assert np.abs(slope - road.slope(x)).max() < 0.01 * np.abs(slope).max()
+        xf = np.arange(10.0, 20.0, 1e-4)  # 1e-4 m resolves the shortest wave (0.25 m)
+        slope = np.gradient(road.elevation(xf), xf)[1:-1]
+        # central differences: error (k h)^2/6 = 4e-6 at the shortest wave
+        assert np.abs(slope - road.slope(xf)[1:-1]).max() < 1e-3 * np.abs(slope).max()
 
 
 def test_verification_script_quick(tmp_path):
