@@ -1,4 +1,4 @@
-"""Command line: ``exu-vbi run ...``.
+"""Command line: ``exu-vbi run ...`` and ``exu-vbi sweep ...``.
 
 Every bad input ends in one line on stderr, ``exu-vbi: error: <what> ...``, and exit code 2,
 before anything is computed or written.
@@ -82,7 +82,42 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                      help="change one parameter, e.g. vehicle.m1=23000, bridge.E=3.6e10, "
                      "bridge.spans=30,30 (repeatable; SI units as in exu_vbi.params)")
+    _add_sweep_parser(sub)
     return p
+
+
+def _add_sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    sw = sub.add_parser("sweep", help="the §7.1 speed sweep: w_max,1,1, delta and its "
+                        "envelope per speed, into DIR/sweep.csv")
+    sw.add_argument("--bridge", default="2dof", metavar="MODEL",
+                    help="bridge model: 2dof (classical, §2.1) or fem (default 2dof)")
+    sw.add_argument("--speeds", default="5:130:1", metavar="RANGE",
+                    help="speeds in km/h: start:stop:step (stop included) or a comma list "
+                    "(default 5:130:1, the paper's 2-DOF sweep; its FEM sweep is 5:130:5)")
+    sw.add_argument("--out", required=True, metavar="DIR", help="sweep folder")
+    sw.add_argument("--resume", action="store_true",
+                    help="continue the sweep in DIR: compute only the missing speeds")
+    sw.add_argument("--workers", type=_int("--workers"), default=None, metavar="N",
+                    help="local worker processes (default: the number of cores; 1: in this "
+                    "process)")
+    sw.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                    help="run on a Dask distributed cluster, e.g. tcp://10.0.0.5:8786 "
+                    "(needs the dask extra)")
+    sw.add_argument("--connect-timeout", type=_float("--connect-timeout"), default=5.0,
+                    metavar="S", help="seconds to wait for the scheduler (default 5)")
+    sw.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    sw.add_argument("--solver", default="generalized_alpha",
+                    help="generalized_alpha (default), newmark, dopri5 or rk44")
+    sw.add_argument("--step", type=_float("--step"), default=None, metavar="S",
+                    help="integration step in s (default 0.001)")
+    sw.add_argument("--load-distribution", default="sine", metavar="NAME",
+                    help="2dof load distribution Phi_F: sine (default) or linear")
+    sw.add_argument("--elements-per-span", type=_int("--elements-per-span"), default=None,
+                    metavar="N", help="fem: elements per span (default 20)")
+    sw.add_argument("--initial-state", default="paper", metavar="NAME",
+                    help="vehicle initial state: paper (§5, default) or static")
+    sw.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="change one parameter, as for 'run' (repeatable)")
 
 
 def apply_settings(bridge: object, vehicle: object, items: Sequence[str]) -> tuple[object, object]:
@@ -188,6 +223,77 @@ def _run(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
+def _sweep(args: argparse.Namespace) -> int:
+    from .params import BridgeParams, ClassicalModel, FemModel, SolverSettings, Tatra815
+    from .spec import RunSpec
+    from .sweep import SweepError, check_folder, connect, parse_speeds, sweep
+
+    try:
+        speeds = parse_speeds(args.speeds, "--speeds")
+        if args.bridge in ("2dof", "classical"):
+            if args.elements_per_span is not None:
+                raise UsageError("--elements-per-span applies to --bridge fem only")
+            model: object = ClassicalModel(load_distribution=args.load_distribution)
+        elif args.bridge == "fem":
+            kw = {} if args.elements_per_span is None else {
+                "elements_per_span": args.elements_per_span}
+            model = FemModel(**kw)
+        else:
+            raise UsageError(f"--bridge must be one of '2dof', 'fem' (got {args.bridge!r})")
+        if args.workers is not None and args.workers < 1:
+            raise UsageError(f"--workers must be >= 1 (got {args.workers})")
+        if args.workers is not None and args.scheduler is not None:
+            raise UsageError("--workers and --scheduler exclude each other (the cluster has "
+                             "its own workers)")
+        if not args.connect_timeout > 0:
+            raise UsageError(f"--connect-timeout must be > 0 s (got {args.connect_timeout:g})")
+        bridge, vehicle = apply_settings(BridgeParams(), Tatra815(), args.set)
+        spec = RunSpec(bridge=bridge, model=model, vehicle=vehicle,  # type: ignore[arg-type]
+                       speed_kmh=speeds[0], solver=SolverSettings(method=args.solver,
+                                                                  step=args.step),
+                       initial_state=args.initial_state)
+        check_folder(args.out, spec, speeds, resume=args.resume)
+    except ValueError as err:  # SweepError too
+        raise UsageError(_cli_names(str(err)))
+    out, created = _check_writable(args.out)
+    client = None
+    try:
+        if args.scheduler is not None:
+            try:
+                client = connect(args.scheduler, timeout=args.connect_timeout)
+            except (ConnectionError, ImportError) as err:
+                raise UsageError(f"--scheduler: {err}")
+        try:
+            res = sweep(spec, speeds, out=out, resume=args.resume, client=client,
+                        workers=args.workers, progress=not args.no_progress)
+        except SweepError as err:
+            raise UsageError(str(err))
+    except BaseException:
+        if created:
+            _remove_empty(out)  # only if nothing was written into it
+        raise
+    finally:
+        if client is not None:
+            client.close()
+    where = (f"Dask scheduler {args.scheduler}" if client is not None else
+             f"{res.stats['workers']} local worker(s)")
+    print(f"exu-vbi sweep: {spec.model.name} bridge, {len(speeds)} speeds "
+          f"{min(speeds):g}-{max(speeds):g} km/h: {len(res.computed)} computed, "
+          f"{len(speeds) - len(res.computed)} already done, {len(res.errors)} failed; "
+          f"{res.seconds:.1f} s on {where}")
+    print(f"w_s = {1e3 * res.w_static:.6f} mm (front axle at {res.x_static:.3f} m), "
+          f"T(1) = {res.first_period:.6f} s ({1 / res.first_period:.4f} Hz)")
+    if res.rows:
+        top = max(res.rows, key=lambda r: r["delta"])
+        print(f"largest delta {top['delta']:.4f} at {top['speed_kmh']:g} km/h "
+              f"(w_max,1,1 = {top['w_max_mm']:.6f} mm, x_GC/l1 = {top['x_gc_over_l1']:.3f})")
+    for s, msg in sorted(res.errors.items()):
+        print(f"exu-vbi sweep: {s:g} km/h failed: {msg}", file=sys.stderr)
+    names = "sweep.csv" + (", sweep_errors.csv" if res.errors else "")
+    print(f"wrote {', '.join(str(out / n) for n in names.split(', '))}")
+    return 0 if res.ok else 1
+
+
 _CLI_NAMES = {"speed must": "--speed must", "step must": "--step must",
               "output_step must": "--output-step must", "solver must": "--solver must",
               "load_distribution must": "--load-distribution must",
@@ -215,6 +321,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return EXIT_USAGE
         if args.command == "run":
             return _run(args)
+        if args.command == "sweep":
+            return _sweep(args)
         raise UsageError(f"unknown command {args.command!r}")
     except UsageError as err:
         print(f"exu-vbi: error: {err}", file=sys.stderr)

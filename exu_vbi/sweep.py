@@ -1,0 +1,505 @@
+"""Speed sweeps (§7.1): w_max,1,1, the dynamic coefficient delta and its envelope per speed.
+
+For each speed V the vehicle crosses the bridge once (:func:`run_speed`), and the row is
+
+- ``w_max_mm``: w_max,1,1, the largest downward deflection of mid-span 1 while the vehicle's
+  centre of gravity is on span 1 (0 <= x_GC <= l1, x_GC = x_front - a), positive down; with
+  its time ``t_max_s`` and ``x_gc_over_l1`` at that moment (Figs. 4, 5);
+- ``w_static_mm``: w_s, the largest mid-span-1 deflection of the vehicle creeping
+  quasi-statically over the same bridge model (Exudyn static solves);
+- ``delta`` = w_max,1,1 / w_s (Eq. 14); ``alpha`` = T(1) / (2 Tp), T(1) the model's first
+  natural period, Tp = l1 / e (Eq. 16); ``delta_env`` = 1 / (1 - 0.65 alpha) (Eq. 15, Fig. 7).
+
+w_s and T(1) depend on the model, not on the speed, so the parent computes them once. The
+speeds are independent runs: they go to any ``concurrent.futures``-style executor (default
+a process pool over the machine's cores) or to a Dask distributed cluster. A run ends a few
+steps after the centre of gravity leaves span 1: the integration is fixed-step and causal,
+so the row equals that of the full crossing (tests/test_sweep.py checks it).
+
+With ``out=DIR`` the rows are appended to ``DIR/sweep.csv`` as each speed finishes, and
+``resume=True`` computes only the speeds that are missing (see :mod:`exu_vbi.sweep_files`).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import contextlib
+import math
+import multiprocessing
+import os
+import time
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import __version__
+from .analysis import alpha, delta_envelope, largest_static_deflection, natural_frequencies
+from .progress import Progress
+from .results import SimulationResult, peak
+from .spec import RunSpec
+from .sweep_files import COLUMNS, SweepError, SweepFolder
+
+__all__ = ["COLUMNS", "SweepError", "SweepResult", "check_folder", "connect", "parse_speeds", "row_from_result",
+           "run_speed", "span1_maximum", "sweep", "sweep_constants", "sweep_end_time"]
+
+# Worker processes are started from a clean server process, not forked from a parent that
+# has already run Exudyn (see benchmarks/bench_sweep.py for the measured start-up costs).
+START_METHOD = "forkserver"
+THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+# -----------------------------------------------------------------------------------------
+# speeds
+# -----------------------------------------------------------------------------------------
+def parse_speeds(text: str, name: str = "speeds") -> tuple[float, ...]:
+    """Speeds in km/h from ``'start:stop:step'`` (stop included) or a comma list.
+
+    ``'5:130:1'`` gives 5, 6, ..., 130 (126 speeds); ``'40,70,100'`` those three. Raises a
+    ``ValueError`` naming ``name`` for an empty or reversed range, a step <= 0, a speed
+    <= 0 or a repeated speed.
+    """
+    src = text.strip() if isinstance(text, str) else text
+    if not isinstance(src, str) or not src:
+        raise SweepError(f"{name} must be 'start:stop:step' or a comma list of speeds in "
+                         f"km/h (got {text!r})")
+
+    def num(s: str, what: str) -> float:
+        try:
+            v = float(s)
+        except ValueError:
+            raise SweepError(f"{name}: {what} must be a number in km/h (got {s.strip()!r} in "
+                             f"{text!r})") from None
+        if not math.isfinite(v):
+            raise SweepError(f"{name}: {what} must be a finite number (got {s.strip()!r})")
+        return v
+
+    if ":" in src:
+        parts = src.split(":")
+        if len(parts) != 3:
+            raise SweepError(f"{name} range must be 'start:stop:step' (got {text!r})")
+        start, stop, step = (num(p, w) for p, w in zip(parts, ("start", "stop", "step")))
+        if step <= 0:
+            raise SweepError(f"{name}: step must be > 0 km/h (got {step:g} in {text!r})")
+        if stop < start:
+            raise SweepError(f"{name}: the range is reversed, stop {stop:g} < start "
+                             f"{start:g} (got {text!r}); write 'start:stop:step' with "
+                             "start <= stop")
+        n = int(math.floor((stop - start) / step + 1e-9)) + 1
+        # multiply, don't accumulate; round off the last bits of e.g. 0.1 steps
+        speeds = [round(start + i * step, 10) for i in range(n)]
+    else:
+        speeds = [num(p, "speed") for p in src.split(",")]
+    return check_speeds(speeds, name)
+
+
+def check_speeds(speeds: Iterable[float], name: str = "speeds") -> tuple[float, ...]:
+    """Validate a list of speeds in km/h: not empty, each finite and > 0, none repeated."""
+    if isinstance(speeds, str):
+        return parse_speeds(speeds, name)
+    out = []
+    for v in speeds:
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)):
+            raise SweepError(f"{name}: each speed must be a number in km/h (got {v!r})")
+        v = float(v)
+        if not math.isfinite(v) or v <= 0:
+            raise SweepError(f"{name}: each speed must be a finite number > 0 km/h "
+                             f"(got {v:g})")
+        out.append(v)
+    if not out:
+        raise SweepError(f"{name}: no speeds given (the list is empty)")
+    seen: set[float] = set()
+    for v in out:
+        if v in seen:
+            raise SweepError(f"{name}: {v:g} km/h appears twice")
+        seen.add(v)
+    return tuple(out)
+
+
+# -----------------------------------------------------------------------------------------
+# one speed
+# -----------------------------------------------------------------------------------------
+def span1_window(spec: RunSpec) -> tuple[float, float]:
+    """Times (s) between which the centre of gravity is on span 1 (0 <= x_GC <= l1)."""
+    a, l1, e = spec.vehicle.a, spec.bridge.spans[0], spec.speed
+    return max(0.0, (a - spec.x0) / e), (l1 + a - spec.x0) / e
+
+
+def sweep_end_time(spec: RunSpec) -> float:
+    """End time (s) of a sweep run: a few steps after the centre of gravity leaves span 1."""
+    margin = 5.0 * max(spec.solver.step or 0.0, spec.solver.output_step or 0.0)
+    return min(spec.end_time, span1_window(spec)[1] + margin)
+
+
+def span1_maximum(result: SimulationResult, spec: RunSpec) -> dict[str, float]:
+    """w_max,1,1 (mm, positive down), its time (s) and x_GC/l1 then, from one run's result."""
+    t0, t1 = span1_window(spec)
+    t_last = float(result.time[-1])
+    if t_last < t1 - 1e-9:
+        raise ValueError(f"the run ends at t = {t_last:.4g} s, before the centre of gravity "
+                         f"leaves span 1 at t = {t1:.4g} s; give a later t_end")
+    t, w = peak(result.time, result["mid1_mm"], "min", window=(t0, t1))
+    if not math.isfinite(w):
+        raise ValueError("no output sample while the centre of gravity is on span 1")
+    x_gc = spec.x0 + spec.speed * t - spec.vehicle.a
+    return {"w_max_mm": -w, "t_max_s": t, "x_gc_over_l1": x_gc / spec.bridge.spans[0]}
+
+
+def sweep_constants(spec: RunSpec) -> dict[str, float]:
+    """The per-sweep constants: w_s (m) and where it occurs, T(1) (s), f1 (Hz)."""
+    w_s, x_s = largest_static_deflection(spec, span=1)
+    f1 = float(natural_frequencies(spec.bridge, spec.model, 1)[0])
+    return {"w_static_m": float(w_s), "x_static_m": float(x_s), "first_period_s": 1.0 / f1,
+            "frequency_hz": f1}
+
+
+def complete_row(speed_kmh: float, peak_values: dict[str, float], spec: RunSpec,
+                 w_static: float, first_period: float) -> dict[str, float]:
+    """A sweep.csv row from w_max,1,1 (and its time, position) and the sweep's constants."""
+    a = float(alpha(first_period, spec.bridge.spans[0], speed_kmh / 3.6))
+    return {"speed_kmh": float(speed_kmh), "w_max_mm": float(peak_values["w_max_mm"]),
+            "t_max_s": float(peak_values["t_max_s"]),
+            "x_gc_over_l1": float(peak_values["x_gc_over_l1"]),
+            "w_static_mm": 1e3 * w_static,
+            "delta": float(peak_values["w_max_mm"]) / (1e3 * w_static),
+            "alpha": a, "delta_env": float(delta_envelope(a))}
+
+
+def row_from_result(result: SimulationResult, spec: RunSpec, w_static: float,
+                    first_period: float) -> dict[str, float]:
+    """The sweep row of one run's result (e.g. a full ``exu-vbi run``), w_s in m, T(1) in s."""
+    return complete_row(spec.speed_kmh, span1_maximum(result, spec), spec, w_static,
+                        first_period)
+
+
+def _one_line(err: BaseException) -> str:
+    text = " ".join(str(err).split())
+    return f"{type(err).__name__}: {text}" if text else type(err).__name__
+
+
+def run_speed(spec: dict[str, Any], speed_kmh: float) -> dict[str, Any]:
+    """The sweep task: one crossing at ``speed_kmh`` of the run ``spec`` (a plain dict).
+
+    Top level and plain data in and out, so that it pickles to any process or Dask worker
+    (Exudyn objects do not pickle). Returns ``speed_kmh``, ``w_max_mm``, ``t_max_s``,
+    ``x_gc_over_l1``, the solver's ``steps``, the simulated and wall ``seconds``, and
+    ``error`` (None, or a one-line message: a failing speed does not stop the others).
+    """
+    from .simulation import build, solve
+
+    t_wall = time.perf_counter()
+    out: dict[str, Any] = {"speed_kmh": float(speed_kmh), "error": None, "steps": 0,
+                           "simulated_s": 0.0}
+    try:
+        run = RunSpec.from_dict({**spec, "speed_kmh": float(speed_kmh)})
+        run = run.replace(t_end=sweep_end_time(run))
+        out["simulated_s"] = run.end_time
+        with _quiet_exudyn():
+            result = solve(build(run))
+        out.update(span1_maximum(result, run))
+        out["steps"] = int(result.stats.get("steps", 0))
+    except Exception as err:  # reported in the sweep's errors; the other speeds go on
+        out["error"] = _one_line(err)
+    out["seconds"] = time.perf_counter() - t_wall
+    return out
+
+
+@contextlib.contextmanager
+def _quiet_exudyn() -> Iterator[None]:
+    # Exudyn's SolveDynamic warns of the memory the Python pre-step allocates at every step
+    # of a long (slow) run: expected here, and a sweep would print it once per slow speed.
+    # The check has no switch, only a threshold (exudyn/solver.py).
+    import exudyn.solver as exs
+
+    old = exs.solverCheckMemoryAllocationsThreshold
+    exs.solverCheckMemoryAllocationsThreshold = 2**62
+    try:
+        yield
+    finally:
+        exs.solverCheckMemoryAllocationsThreshold = old
+
+
+# -----------------------------------------------------------------------------------------
+# the sweep
+# -----------------------------------------------------------------------------------------
+@dataclass
+class SweepResult:
+    """The rows of a sweep, sorted by speed, and the speeds that failed.
+
+    Attributes
+    ----------
+    spec : the run parameters (its own speed is not used)
+    rows : one dict per finished speed with the keys :data:`COLUMNS`
+    errors : speed (km/h) -> one-line error, for the speeds that failed
+    w_static : w_s in m; x_static : front axle position of w_s in m
+    first_period : T(1) in s
+    computed : speeds computed by this call (the others were resumed from the folder)
+    directory : the sweep folder, if any
+    seconds : wall time of this call in s
+    """
+
+    spec: RunSpec
+    speeds: tuple[float, ...]
+    rows: list[dict[str, float]]
+    errors: dict[float, str]
+    w_static: float
+    x_static: float
+    first_period: float
+    computed: tuple[float, ...] = ()
+    directory: Path | None = None
+    seconds: float = 0.0
+    stats: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        """True if every speed has a row."""
+        return not self.errors and len(self.rows) == len(self.speeds)
+
+    def column(self, name: str) -> np.ndarray:
+        """One column of the rows as an array (in speed order)."""
+        if name not in COLUMNS:
+            raise KeyError(f"no column {name!r}; available: {', '.join(COLUMNS)}")
+        return np.array([r[name] for r in self.rows])
+
+    def row(self, speed_kmh: float) -> dict[str, float]:
+        """The row of one speed."""
+        for r in self.rows:
+            if r["speed_kmh"] == float(speed_kmh):
+                return r
+        raise KeyError(f"no row for {speed_kmh:g} km/h")
+
+    @classmethod
+    def load(cls, directory: str | os.PathLike[str]) -> SweepResult:
+        """Read a sweep folder written by :func:`sweep`."""
+        folder = SweepFolder(directory)
+        meta = folder.read_meta()
+        speeds = tuple(float(s) for s in meta["speeds_kmh"])
+        spec = RunSpec.from_dict({**meta["spec"], "speed_kmh": speeds[0]})
+        rows = sorted(folder.read_rows().values(), key=lambda r: r["speed_kmh"])
+        return cls(spec=spec, speeds=speeds, rows=rows, errors=folder.read_errors(),
+                   w_static=meta["w_static_m"], x_static=meta["x_static_m"],
+                   first_period=meta["first_period_s"], directory=folder.dir)
+
+
+def _identity(spec: RunSpec, speeds: Iterable[float]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """The spec as a dict without its speed, and what makes two sweeps the same sweep."""
+    base = spec.to_dict()
+    base.pop("speed_kmh")
+    return base, {"spec": base, "speeds_kmh": sorted(float(s) for s in speeds)}
+
+
+def check_folder(out: str | os.PathLike[str], spec: RunSpec, speeds: Iterable[float], *,
+                 resume: bool) -> dict[str, Any] | None:
+    """Check that a sweep of ``spec`` at ``speeds`` may write to ``out``; nothing is written.
+
+    A folder that holds a sweep is refused unless ``resume``, and then only if that sweep
+    has the same parameters. Returns the stored sweep.json when resuming, else None.
+    """
+    folder = SweepFolder(out)
+    if folder.holds_sweep() and not resume:
+        raise SweepError(f"{folder.dir} already holds a sweep; resume it (--resume, "
+                         "resume=True) or choose another folder")
+    return folder.check_resumable(_identity(spec, check_speeds(speeds))[1])
+
+
+def connect(address: str, timeout: float = 5.0) -> Any:
+    """A Dask ``distributed.Client`` for the scheduler at ``address`` (optional extra).
+
+    Raises ``ConnectionError`` with a one-line message if it cannot be reached within
+    ``timeout`` seconds, ``ImportError`` if Dask distributed is not installed.
+    """
+    try:
+        from distributed import Client
+    except ImportError:
+        raise ImportError("a Dask scheduler needs the optional extra: "
+                          "pip install 'exu_vbi[dask]'") from None
+    try:
+        return Client(address, timeout=timeout, set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as err:
+        raise ConnectionError(f"cannot reach the Dask scheduler {address!r} within "
+                              f"{timeout:g} s ({_one_line(err)})") from None
+
+
+@contextlib.contextmanager
+def _one_thread_children() -> Iterator[None]:
+    """Worker processes started inside this block run numerical libraries on one thread."""
+    old = {v: os.environ.get(v) for v in THREAD_VARS}
+    for v in THREAD_VARS:
+        os.environ.setdefault(v, "1")
+    try:
+        yield
+    finally:
+        for v, val in old.items():
+            if val is None:
+                os.environ.pop(v, None)
+            else:
+                os.environ[v] = val
+
+
+def _outputs(tasks: list[tuple[dict[str, Any], float]],
+             executor: cf.Executor | None) -> Iterator[dict[str, Any]]:
+    """Task outputs in finishing order; an executor failure becomes that speed's error."""
+    if executor is None:  # in this process, one after the other
+        for d, s in tasks:
+            yield run_speed(d, s)
+        return
+    with _one_thread_children():  # worker processes start on the first submits
+        futures = {executor.submit(run_speed, d, s): s for d, s in tasks}
+    try:
+        for fut in cf.as_completed(futures):
+            try:
+                yield fut.result()
+            except Exception as err:  # a worker died, a lost Dask worker, ...
+                yield {"speed_kmh": futures[fut], "error": _one_line(err), "steps": 0,
+                       "simulated_s": 0.0, "seconds": 0.0}
+    finally:
+        for fut in futures:
+            fut.cancel()
+
+
+def sweep(spec: RunSpec | None = None, speeds_kmh: str | Iterable[float] = "5:130:1", *,
+          out: str | os.PathLike[str] | None = None, resume: bool = False,
+          executor: cf.Executor | None = None, client: Any = None, workers: int | None = None,
+          progress: bool = True) -> SweepResult:
+    """Run ``spec`` at each speed and return the §7.1 quantities per speed.
+
+    Parameters
+    ----------
+    spec
+        The run (bridge, model, vehicle, initial state, solver...); its speed is replaced by
+        each of ``speeds_kmh``. Default: the paper's 2-DOF bridge and Tatra 815.
+    speeds_kmh
+        Speeds in km/h: a sequence, or a string for :func:`parse_speeds` (``'5:130:1'``).
+    out
+        Sweep folder: rows are appended to ``out/sweep.csv`` as each speed finishes.
+    resume
+        Continue the sweep in ``out``: compute only the missing speeds. Refused if ``out``
+        holds a sweep of other parameters. Without it, a folder that holds a sweep is
+        refused, so that no finished result is overwritten.
+    executor
+        Any ``concurrent.futures.Executor``; default a process pool of ``workers``.
+    client
+        A Dask ``distributed.Client`` (or a scheduler address) instead of an executor.
+    workers
+        Processes of the default pool (default ``os.cpu_count()``); 1 runs the speeds one
+        after the other in this process.
+    progress
+        Show a progress bar on stderr.
+
+    Returns
+    -------
+    SweepResult
+        Rows sorted by speed; failed speeds in ``errors`` (the others are not affected).
+    """
+    t_start = time.perf_counter()
+    spec = spec if spec is not None else RunSpec()
+    speeds = check_speeds(speeds_kmh)
+    if executor is not None and client is not None:
+        raise SweepError("give an executor or a Dask client, not both")
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or workers < 1):
+        raise SweepError(f"workers must be an integer >= 1 (got {workers!r})")
+    base, identity = _identity(spec, speeds)
+    folder = SweepFolder(out) if out is not None else None
+    meta: dict[str, Any] | None = None
+    done: dict[float, dict[str, float]] = {}
+    if folder is not None:
+        meta = check_folder(out, spec, speeds, resume=resume)
+        if meta is not None:
+            done = {s: r for s, r in folder.read_rows().items() if s in set(speeds)}
+    if meta is None:
+        const = sweep_constants(spec)
+        meta = {**identity, **const, "columns": _COLUMN_DOCS,
+                "versions": _versions()}
+        if folder is not None:
+            folder.write_meta(meta)
+    w_s, T1 = float(meta["w_static_m"]), float(meta["first_period_s"])
+
+    # slowest first (cost ~ simulated time), so that no long run is left for the end
+    todo = sorted((s for s in speeds if s not in done),
+                  key=lambda s: -sweep_end_time(spec.replace(speed_kmh=s)))
+    work = {s: sweep_end_time(spec.replace(speed_kmh=s)) for s in todo}
+    tasks = [(base, s) for s in todo]
+
+    own_client = None
+    if isinstance(client, str):
+        own_client = client = connect(client)
+    owned = None
+    n_workers: int | None = 1
+    if client is not None:
+        executor = client.get_executor(pure=False)
+        n_workers = len(client.scheduler_info().get("workers", {}))
+    elif executor is not None:
+        n_workers = getattr(executor, "_max_workers", None)
+    elif len(todo) > 1 and (workers or os.cpu_count() or 1) > 1:
+        n_workers = min(workers or os.cpu_count() or 1, len(todo))
+        owned = executor = cf.ProcessPoolExecutor(
+            max_workers=n_workers, mp_context=multiprocessing.get_context(START_METHOD))
+
+    session = f"{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}"
+    bar = Progress(len(todo), sum(work.values()), label="sweep", enabled=progress)
+    rows = dict(done)
+    errors: dict[float, str] = {}
+    computed: list[float] = []
+    busy = 0.0
+    try:
+        for o in _outputs(tasks, executor):
+            s = float(o["speed_kmh"])
+            busy += float(o.get("seconds", 0.0))
+            if o["error"] is None:
+                rows[s] = complete_row(s, o, spec, w_s, T1)
+                if folder is not None:
+                    folder.append_row(rows[s])  # the row first: a logged speed has its row
+            else:
+                errors[s] = o["error"]
+                if folder is not None:
+                    folder.append_error(s, o["error"])
+            if folder is not None:
+                folder.log(s, "ok" if o["error"] is None else "error",
+                           float(o.get("seconds", 0.0)), int(o.get("steps", 0)), session)
+            computed.append(s)
+            bar.update(work.get(s, 0.0), failed=o["error"] is not None)
+    except BaseException:
+        bar.close()
+        if owned is not None:
+            owned.shutdown(wait=False, cancel_futures=True)
+            owned = None
+        raise
+    finally:
+        if owned is not None:
+            owned.shutdown(wait=True)
+        if own_client is not None:
+            own_client.close()
+    ordered = [rows[s] for s in sorted(rows)]
+    if folder is not None:
+        folder.finish(ordered, errors)
+    return SweepResult(spec=spec, speeds=tuple(sorted(speeds)), rows=ordered, errors=errors,
+                       w_static=w_s, x_static=float(meta["x_static_m"]), first_period=T1,
+                       computed=tuple(computed), directory=None if folder is None
+                       else folder.dir, seconds=time.perf_counter() - t_start,
+                       stats={"task_seconds": busy, "simulated_s": sum(work.values()),
+                              "workers": n_workers})
+
+
+_COLUMN_DOCS = {
+    "speed_kmh": "vehicle speed V, km/h",
+    "w_max_mm": "w_max,1,1: largest downward mid-span-1 deflection while the centre of "
+                "gravity is on span 1, mm, positive down",
+    "t_max_s": "time of w_max,1,1, s (t = 0: front axle at the bridge start)",
+    "x_gc_over_l1": "x_GC/l1, the centre of gravity's position at t_max (Fig. 5)",
+    "w_static_mm": "w_s: largest static mid-span-1 deflection of the creeping vehicle, mm",
+    "delta": "dynamic coefficient w_max,1,1 / w_s (Eq. 14)",
+    "alpha": "T(1) / (2 Tp), Tp = l1 / e (Eq. 16)",
+    "delta_env": "envelope 1 / (1 - 0.65 alpha) (Eq. 15)",
+}
+
+
+def _versions() -> dict[str, str]:
+    import platform
+
+    import exudyn as exu
+
+    return {"exu_vbi": __version__, "exudyn": exu.__version__, "numpy": np.__version__,
+            "python": platform.python_version()}
