@@ -116,6 +116,9 @@ def _add_sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[
                     metavar="N", help="fem: elements per span (default 20)")
     sw.add_argument("--initial-state", default="paper", metavar="NAME",
                     help="vehicle initial state: paper (§5, default) or static")
+    sw.add_argument("--t-end", type=_float("--t-end"), default=None, metavar="S",
+                    help="end time in s (default: a few steps after the centre of gravity "
+                    "leaves span 1); a speed whose run ends earlier fails")
     sw.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                     help="change one parameter, as for 'run' (repeatable)")
 
@@ -251,7 +254,7 @@ def _sweep(args: argparse.Namespace) -> int:
         spec = RunSpec(bridge=bridge, model=model, vehicle=vehicle,  # type: ignore[arg-type]
                        speed_kmh=speeds[0], solver=SolverSettings(method=args.solver,
                                                                   step=args.step),
-                       initial_state=args.initial_state)
+                       initial_state=args.initial_state, t_end=args.t_end)
         check_folder(args.out, spec, speeds, resume=args.resume)
     except ValueError as err:  # SweepError too
         raise UsageError(_cli_names(str(err)))
