@@ -51,3 +51,12 @@ K12 = 105_600_000.0  # N/m
 FREQ_2DOF = (3.7544, 5.6761)  # Hz
 FREQ_BEAM = (3.7818, 5.9079)  # Hz, continuous two-span beam
 STATIC_MAX_MM = {"fem": 1.0895, "2dof": 1.0933, "2dof_linear": 1.0109}
+
+# §7.1, Fig. 6: 2-DOF (classical) minus FEM (ADINA) w_max,1,1, deflections signed (down
+# negative), so a negative difference means the FEM deflection is the smaller one
+FIG6_MAX_NEGATIVE = (-0.0305, 75.0)  # (mm, km/h)
+FIG6_MAX_POSITIVE = (+0.0124, 110.0)  # (mm, km/h)
+FIG6_ZERO_AT = 50.0  # km/h
+FIG6_FEM_SMALLER = (1.0, 80.0)  # km/h, "the FEM model gives smaller displacement values"
+FIG6_FEM_LARGER = (80.0, 130.0)  # km/h
+SWEEP_SPEEDS = {"2dof": "5:130:1", "fem": "5:130:5"}  # km/h, §7.1

@@ -74,3 +74,21 @@ def save(ax: Any, path: str) -> None:
     fig = ax.figure
     fig.savefig(path, dpi=130)
     plt.close(fig)
+
+
+def plot_series(series: Sequence[tuple[str, np.ndarray, np.ndarray, str]], *, xlabel: str,
+                ylabel: str, ax: Any = None, title: str | None = None,
+                zero_line: bool = False) -> Any:
+    """Labelled curves with their own x, each ``(label, x, y, style)`` (e.g. two sweeps)."""
+    ax = _axes(ax)
+    for label, x, y, style in series:
+        ax.plot(x, y, style, lw=1.2, ms=3.5, label=label)
+    if zero_line:
+        ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.grid(True, alpha=0.3)
+    if title:
+        ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=8, loc="best")
+    return ax
