@@ -257,7 +257,7 @@ def _sweep(args: argparse.Namespace) -> int:
                        initial_state=args.initial_state, t_end=args.t_end)
         check_folder(args.out, spec, speeds, resume=args.resume)
     except ValueError as err:  # SweepError too
-        raise UsageError(_cli_names(str(err)))
+        raise UsageError(_cli_names(str(err))) from None
     out, created = _check_writable(args.out)
     client = None
     try:
@@ -265,12 +265,12 @@ def _sweep(args: argparse.Namespace) -> int:
             try:
                 client = connect(args.scheduler, timeout=args.connect_timeout)
             except (ConnectionError, ImportError) as err:
-                raise UsageError(f"--scheduler: {err}")
+                raise UsageError(f"--scheduler: {err}") from None
         try:
             res = sweep(spec, speeds, out=out, resume=args.resume, client=client,
                         workers=args.workers, progress=not args.no_progress)
         except SweepError as err:
-            raise UsageError(str(err))
+            raise UsageError(str(err)) from None
     except BaseException:
         if created:
             _remove_empty(out)  # only if nothing was written into it

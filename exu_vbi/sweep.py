@@ -42,8 +42,9 @@ from .results import SimulationResult, peak
 from .spec import RunSpec
 from .sweep_files import COLUMNS, SweepError, SweepFolder
 
-__all__ = ["COLUMNS", "SweepError", "SweepResult", "check_folder", "connect", "parse_speeds", "row_from_result",
-           "run_speed", "span1_maximum", "sweep", "sweep_constants", "sweep_end_time"]
+__all__ = ["COLUMNS", "SweepError", "SweepResult", "check_folder", "connect", "parse_speeds",
+           "row_from_result", "run_speed", "span1_maximum", "sweep", "sweep_constants",
+           "sweep_end_time"]
 
 # Worker processes are started from a clean server process, not forked from a parent that
 # has already run Exudyn (see benchmarks/bench_sweep.py for the measured start-up costs).
@@ -80,7 +81,8 @@ def parse_speeds(text: str, name: str = "speeds") -> tuple[float, ...]:
         parts = src.split(":")
         if len(parts) != 3:
             raise SweepError(f"{name} range must be 'start:stop:step' (got {text!r})")
-        start, stop, step = (num(p, w) for p, w in zip(parts, ("start", "stop", "step")))
+        start, stop, step = (num(p, w) for p, w in zip(parts, ("start", "stop", "step"),
+                                                           strict=True))
         if step <= 0:
             raise SweepError(f"{name}: step must be > 0 km/h (got {step:g} in {text!r})")
         if stop < start:
@@ -95,7 +97,7 @@ def parse_speeds(text: str, name: str = "speeds") -> tuple[float, ...]:
     return check_speeds(speeds, name)
 
 
-def check_speeds(speeds: Iterable[float], name: str = "speeds") -> tuple[float, ...]:
+def check_speeds(speeds: str | Iterable[float], name: str = "speeds") -> tuple[float, ...]:
     """Validate a list of speeds in km/h: not empty, each finite and > 0, none repeated."""
     if isinstance(speeds, str):
         return parse_speeds(speeds, name)
@@ -200,6 +202,8 @@ def run_speed(spec: dict[str, Any], speed_kmh: float) -> dict[str, Any]:
             result = solve(build(run))
         out.update(span1_maximum(result, run))
         out["steps"] = int(result.stats.get("steps", 0))
+        for k in ("build_s", "solve_s", "post_s"):
+            out[k] = float(result.stats.get(k, 0.0))
     except Exception as err:  # reported in the sweep's errors; the other speeds go on
         out["error"] = _one_line(err)
     out["seconds"] = time.perf_counter() - t_wall
@@ -238,6 +242,9 @@ class SweepResult:
     computed : speeds computed by this call (the others were resumed from the folder)
     directory : the sweep folder, if any
     seconds : wall time of this call in s
+    stats : timings of this call in s: ``setup_s`` (w_s, T(1)), ``task_seconds`` (the tasks'
+        wall times added up) split into ``build_s``, ``solve_s``, ``post_s``;
+        ``longest_task_s``; ``simulated_s`` (simulated time added up); ``workers``
     """
 
     spec: RunSpec
@@ -406,7 +413,7 @@ def sweep(spec: RunSpec | None = None, speeds_kmh: str | Iterable[float] = "5:13
     meta: dict[str, Any] | None = None
     done: dict[float, dict[str, float]] = {}
     if folder is not None:
-        meta = check_folder(out, spec, speeds, resume=resume)
+        meta = check_folder(folder.dir, spec, speeds, resume=resume)
         if meta is not None:
             done = {s: r for s, r in folder.read_rows().items() if s in set(speeds)}
     if meta is None:
@@ -417,6 +424,7 @@ def sweep(spec: RunSpec | None = None, speeds_kmh: str | Iterable[float] = "5:13
             folder.write_meta(meta)
     w_s, T1 = float(meta["w_static_m"]), float(meta["first_period_s"])
 
+    t_setup = time.perf_counter() - t_start  # w_s and T(1), or reading the folder
     # slowest first (cost ~ simulated time), so that no long run is left for the end
     todo = sorted((s for s in speeds if s not in done),
                   key=lambda s: -sweep_end_time(spec.replace(speed_kmh=s)))
@@ -444,10 +452,14 @@ def sweep(spec: RunSpec | None = None, speeds_kmh: str | Iterable[float] = "5:13
     errors: dict[float, str] = {}
     computed: list[float] = []
     busy = 0.0
+    phases = {"build_s": 0.0, "solve_s": 0.0, "post_s": 0.0}
+    longest = 0.0
     try:
         for o in _outputs(tasks, executor):
             s = float(o["speed_kmh"])
             busy += float(o.get("seconds", 0.0))
+            for k in phases:
+                phases[k] += float(o.get(k, 0.0))
             if o["error"] is None:
                 rows[s] = complete_row(s, o, spec, w_s, T1)
                 if folder is not None:
@@ -460,6 +472,7 @@ def sweep(spec: RunSpec | None = None, speeds_kmh: str | Iterable[float] = "5:13
                 folder.log(s, "ok" if o["error"] is None else "error",
                            float(o.get("seconds", 0.0)), int(o.get("steps", 0)), session)
             computed.append(s)
+            longest = max(longest, float(o.get("seconds", 0.0)))
             bar.update(work.get(s, 0.0), failed=o["error"] is not None)
     except BaseException:
         bar.close()
@@ -480,7 +493,8 @@ def sweep(spec: RunSpec | None = None, speeds_kmh: str | Iterable[float] = "5:13
                        computed=tuple(computed), directory=None if folder is None
                        else folder.dir, seconds=time.perf_counter() - t_start,
                        stats={"task_seconds": busy, "simulated_s": sum(work.values()),
-                              "workers": n_workers})
+                              "workers": n_workers, "setup_s": t_setup, **phases,
+                              "longest_task_s": longest})
 
 
 _COLUMN_DOCS = {

@@ -153,7 +153,7 @@ class SweepFolder:
             try:
                 if len(fields) != len(COLUMNS):
                     raise ValueError(line)
-                row = {c: float(v) for c, v in zip(COLUMNS, fields)}
+                row = {c: float(v) for c, v in zip(COLUMNS, fields, strict=True)}
             except ValueError:
                 continue  # a damaged line is dropped; the speed counts as missing
             if row["speed_kmh"] not in rows:

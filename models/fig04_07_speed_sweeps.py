@@ -54,7 +54,7 @@ def fig6_difference(classical: SweepResult, fem: SweepResult) -> tuple[np.ndarra
 def sign_ranges(speeds: np.ndarray, values: np.ndarray, sign: float) -> str:
     """The speed ranges where values have ``sign``, e.g. '5-30, 40 km/h'."""
     parts, start = [], None
-    for i, (s, v) in enumerate(zip(speeds, values)):
+    for i, (s, v) in enumerate(zip(speeds, values, strict=True)):
         if np.sign(v) == sign and start is None:
             start = s
         if start is not None and (i == len(speeds) - 1 or np.sign(values[i + 1]) != sign):

@@ -11,8 +11,15 @@ from exu_vbi.cli import main
 from exu_vbi.paper import FREQ_2DOF, FREQ_BEAM, STATIC_MAX_MM
 from exu_vbi.progress import Progress
 from exu_vbi.results import SimulationResult
-from exu_vbi.sweep import (COLUMNS, SweepError, SweepResult, parse_speeds, row_from_result,
-                           sweep, sweep_end_time)
+from exu_vbi.sweep import (
+    COLUMNS,
+    SweepError,
+    SweepResult,
+    parse_speeds,
+    row_from_result,
+    sweep,
+    sweep_end_time,
+)
 from exu_vbi.sweep_files import SweepFolder
 
 
