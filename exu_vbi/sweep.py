@@ -27,6 +27,8 @@ import contextlib
 import math
 import multiprocessing
 import os
+import signal
+import threading
 import time
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
@@ -210,19 +212,30 @@ def run_speed(spec: dict[str, Any], speed_kmh: float) -> dict[str, Any]:
     return out
 
 
+_QUIET_LOCK = threading.Lock()
+_quiet = {"depth": 0, "saved": 0}
+
+
 @contextlib.contextmanager
 def _quiet_exudyn() -> Iterator[None]:
     # Exudyn's SolveDynamic warns of the memory the Python pre-step allocates at every step
     # of a long (slow) run: expected here, and a sweep would print it once per slow speed.
-    # The check has no switch, only a threshold (exudyn/solver.py).
+    # The check has no switch, only a module-level threshold (exudyn/solver.py); counted,
+    # so that runs on several threads of one process restore it only when the last ends.
     import exudyn.solver as exs
 
-    old = exs.solverCheckMemoryAllocationsThreshold
-    exs.solverCheckMemoryAllocationsThreshold = 2**62
+    with _QUIET_LOCK:
+        if _quiet["depth"] == 0:
+            _quiet["saved"] = exs.solverCheckMemoryAllocationsThreshold
+            exs.solverCheckMemoryAllocationsThreshold = 2**62
+        _quiet["depth"] += 1
     try:
         yield
     finally:
-        exs.solverCheckMemoryAllocationsThreshold = old
+        with _QUIET_LOCK:
+            _quiet["depth"] -= 1
+            if _quiet["depth"] == 0:
+                exs.solverCheckMemoryAllocationsThreshold = _quiet["saved"]
 
 
 # -----------------------------------------------------------------------------------------
@@ -410,91 +423,114 @@ def sweep(spec: RunSpec | None = None, speeds_kmh: str | Iterable[float] = "5:13
         raise SweepError(f"workers must be an integer >= 1 (got {workers!r})")
     base, identity = _identity(spec, speeds)
     folder = SweepFolder(out) if out is not None else None
-    meta: dict[str, Any] | None = None
-    done: dict[float, dict[str, float]] = {}
+    meta, done = None, {}
     if folder is not None:
         meta = check_folder(folder.dir, spec, speeds, resume=resume)
-        if meta is not None:
+        if meta is not None:  # resuming: the constants and the finished rows from the folder
             done = {s: r for s, r in folder.read_rows().items() if s in set(speeds)}
     if meta is None:
-        const = sweep_constants(spec)
-        meta = {**identity, **const, "columns": _COLUMN_DOCS,
+        meta = {**identity, **sweep_constants(spec), "columns": _COLUMN_DOCS,
                 "versions": _versions()}
         if folder is not None:
             folder.write_meta(meta)
-    w_s, T1 = float(meta["w_static_m"]), float(meta["first_period_s"])
+    t_setup = time.perf_counter() - t_start
 
-    t_setup = time.perf_counter() - t_start  # w_s and T(1), or reading the folder
     # slowest first (cost ~ simulated time), so that no long run is left for the end
-    todo = sorted((s for s in speeds if s not in done),
-                  key=lambda s: -sweep_end_time(spec.replace(speed_kmh=s)))
-    work = {s: sweep_end_time(spec.replace(speed_kmh=s)) for s in todo}
-    tasks = [(base, s) for s in todo]
+    work = {s: sweep_end_time(spec.replace(speed_kmh=s)) for s in speeds if s not in done}
+    todo = sorted(work, key=lambda s: -work[s])
+    with _executor(executor, client, workers, len(todo)) as (pool, n_workers):
+        rows, errors, stats = _collect([(base, s) for s in todo], pool, spec, meta, folder,
+                                       work, progress)
+    rows = {**done, **rows}
+    ordered = [rows[s] for s in sorted(rows)]
+    if folder is not None:
+        folder.finish(ordered, errors)
+    stats.update(setup_s=t_setup, simulated_s=sum(work.values()), workers=n_workers)
+    return SweepResult(spec=spec, speeds=tuple(sorted(speeds)), rows=ordered, errors=errors,
+                       w_static=float(meta["w_static_m"]), x_static=float(meta["x_static_m"]),
+                       first_period=float(meta["first_period_s"]),
+                       computed=tuple(stats.pop("computed")),
+                       directory=None if folder is None else folder.dir,
+                       seconds=time.perf_counter() - t_start, stats=stats)
 
-    own_client = None
-    if isinstance(client, str):
-        own_client = client = connect(client)
-    owned = None
-    n_workers: int | None = 1
+
+@contextlib.contextmanager
+def _executor(executor: cf.Executor | None, client: Any, workers: int | None,
+              n_tasks: int) -> Iterator[tuple[cf.Executor | None, int | None]]:
+    """Yield the executor of a sweep and its number of workers.
+
+    A pool or client made here is closed here: at once, dropping the queued speeds, if the
+    sweep was interrupted.
+    """
     if client is not None:
-        executor = client.get_executor(pure=False)
-        n_workers = len(client.scheduler_info().get("workers", {}))
-    elif executor is not None:
-        n_workers = getattr(executor, "_max_workers", None)
-    elif len(todo) > 1 and (workers or os.cpu_count() or 1) > 1:
-        n_workers = min(workers or os.cpu_count() or 1, len(todo))
-        owned = executor = cf.ProcessPoolExecutor(
-            max_workers=n_workers, mp_context=multiprocessing.get_context(START_METHOD))
+        own = isinstance(client, str)
+        if own:
+            client = connect(client)
+        try:
+            yield client.get_executor(pure=False), len(client.scheduler_info()["workers"])
+        finally:
+            if own:
+                client.close()
+        return
+    if executor is not None:
+        yield executor, getattr(executor, "_max_workers", None)
+        return
+    n = min(workers or os.cpu_count() or 1, n_tasks)
+    if n <= 1:
+        yield None, 1  # in this process
+        return
+    pool = cf.ProcessPoolExecutor(max_workers=n, initializer=_ignore_sigint,
+                                  mp_context=multiprocessing.get_context(START_METHOD))
+    try:
+        yield pool, n
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True)
 
+
+def _ignore_sigint() -> None:
+    # Ctrl-C reaches the whole process group; the parent handles it (drops the queued
+    # speeds, keeps the written rows), and the workers finish their run quietly instead of
+    # each printing Exudyn's "DYNAMIC SOLVER FAILED"
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _collect(tasks: list[tuple[dict[str, Any], float]], executor: cf.Executor | None,
+             spec: RunSpec, meta: dict[str, Any], folder: SweepFolder | None,
+             work: dict[float, float], progress: bool
+             ) -> tuple[dict[float, dict[str, float]], dict[float, str], dict[str, Any]]:
+    """Run the tasks; write each row (or error) to the folder as it arrives."""
+    w_s, T1 = float(meta["w_static_m"]), float(meta["first_period_s"])
     session = f"{time.strftime('%Y%m%dT%H%M%S')}-{os.getpid()}"
-    bar = Progress(len(todo), sum(work.values()), label="sweep", enabled=progress)
-    rows = dict(done)
+    bar = Progress(len(tasks), sum(work.values()), label="sweep", enabled=progress)
+    rows: dict[float, dict[str, float]] = {}
     errors: dict[float, str] = {}
-    computed: list[float] = []
-    busy = 0.0
-    phases = {"build_s": 0.0, "solve_s": 0.0, "post_s": 0.0}
-    longest = 0.0
+    stats: dict[str, Any] = {"task_seconds": 0.0, "build_s": 0.0, "solve_s": 0.0,
+                             "post_s": 0.0, "longest_task_s": 0.0, "computed": []}
     try:
         for o in _outputs(tasks, executor):
-            s = float(o["speed_kmh"])
-            busy += float(o.get("seconds", 0.0))
-            for k in phases:
-                phases[k] += float(o.get(k, 0.0))
-            if o["error"] is None:
+            s, err, seconds = float(o["speed_kmh"]), o["error"], float(o.get("seconds", 0.0))
+            if err is None:
                 rows[s] = complete_row(s, o, spec, w_s, T1)
                 if folder is not None:
                     folder.append_row(rows[s])  # the row first: a logged speed has its row
             else:
-                errors[s] = o["error"]
+                errors[s] = err
                 if folder is not None:
-                    folder.append_error(s, o["error"])
+                    folder.append_error(s, err)
             if folder is not None:
-                folder.log(s, "ok" if o["error"] is None else "error",
-                           float(o.get("seconds", 0.0)), int(o.get("steps", 0)), session)
-            computed.append(s)
-            longest = max(longest, float(o.get("seconds", 0.0)))
-            bar.update(work.get(s, 0.0), failed=o["error"] is not None)
-    except BaseException:
-        bar.close()
-        if owned is not None:
-            owned.shutdown(wait=False, cancel_futures=True)
-            owned = None
-        raise
+                folder.log(s, "ok" if err is None else "error", seconds,
+                           int(o.get("steps", 0)), session)
+            stats["computed"].append(s)
+            stats["task_seconds"] += seconds
+            stats["longest_task_s"] = max(stats["longest_task_s"], seconds)
+            for k in ("build_s", "solve_s", "post_s"):
+                stats[k] += float(o.get(k, 0.0))
+            bar.update(work.get(s, 0.0), failed=err is not None)
     finally:
-        if owned is not None:
-            owned.shutdown(wait=True)
-        if own_client is not None:
-            own_client.close()
-    ordered = [rows[s] for s in sorted(rows)]
-    if folder is not None:
-        folder.finish(ordered, errors)
-    return SweepResult(spec=spec, speeds=tuple(sorted(speeds)), rows=ordered, errors=errors,
-                       w_static=w_s, x_static=float(meta["x_static_m"]), first_period=T1,
-                       computed=tuple(computed), directory=None if folder is None
-                       else folder.dir, seconds=time.perf_counter() - t_start,
-                       stats={"task_seconds": busy, "simulated_s": sum(work.values()),
-                              "workers": n_workers, "setup_s": t_setup, **phases,
-                              "longest_task_s": longest})
+        bar.close()
+    return rows, errors, stats
 
 
 _COLUMN_DOCS = {

@@ -1,5 +1,6 @@
 """Speed sweeps (§7.1, issue 4): rows against single runs, delta -> 1, the sweep folder."""
 
+import concurrent.futures as cf
 import csv
 import io
 import json
@@ -163,6 +164,14 @@ def test_a_failing_speed_is_reported_and_the_others_go_on(tmp_path):
     assert [float(e["speed_kmh"]) for e in errs] == [40.0]
     good = sweep(vbi.RunSpec(), [70.0, 130.0], workers=1, progress=False)
     assert res.rows == good.rows  # t_end beyond the window does not change a row
+
+
+def test_any_executor_gives_the_same_rows():
+    speeds = [50.0, 90.0, 130.0]
+    serial = sweep(vbi.RunSpec(), speeds, workers=1, progress=False)  # in this process
+    with cf.ThreadPoolExecutor(2) as ex:
+        threads = sweep(vbi.RunSpec(), speeds, executor=ex, progress=False)
+    assert threads.rows == serial.rows and threads.stats["workers"] == 2
 
 
 def test_bad_api_input():
