@@ -1,4 +1,4 @@
-"""Command line: ``exu-vbi run ...``.
+"""Command line: ``exu-vbi run ...`` and ``exu-vbi sweep ...``.
 
 Every bad input ends in one line on stderr, ``exu-vbi: error: <what> ...``, and exit code 2,
 before anything is computed or written.
@@ -105,6 +105,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="the simulated series the record is compared with (default mid1_mm)")
     run.add_argument("--measured-sign", type=_float("--measured-sign"), default=1.0,
                      metavar="+-1", help="-1 if the sensor reads downward deflections positive")
+    _add_sweep_parser(sub)
     return p
 
 
@@ -175,6 +176,27 @@ def spec_from_args(args: argparse.Namespace) -> tuple[object, str | None]:
         return dataclasses.replace(base, **changes), speeds
     except ValueError as err:
         raise UsageError(_cli_names(str(err)))
+
+def _add_sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    sw = sub.add_parser("sweep", help="the §7.1 speed sweep: w_max,1,1, delta and its "
+                        "envelope per speed, into DIR/sweep.csv")
+    sw.add_argument("--speeds", default=None, metavar="RANGE",
+                    help="speeds in km/h: start:stop:step (stop included) or a comma list "
+                    "(default: the case file's, else 5:130:1, the paper's 2-DOF sweep; its "
+                    "FEM sweep is 5:130:5)")
+    sw.add_argument("--out", required=True, metavar="DIR", help="sweep folder")
+    sw.add_argument("--resume", action="store_true",
+                    help="continue the sweep in DIR: compute only the missing speeds")
+    sw.add_argument("--workers", type=_int("--workers"), default=None, metavar="N",
+                    help="local worker processes (default: the number of cores; 1: in this "
+                    "process)")
+    sw.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                    help="run on a Dask distributed cluster, e.g. tcp://10.0.0.5:8786 "
+                    "(needs the dask extra)")
+    sw.add_argument("--connect-timeout", type=_float("--connect-timeout"), default=5.0,
+                    metavar="S", help="seconds to wait for the scheduler (default 5)")
+    sw.add_argument("--no-progress", action="store_true", help="no progress bar on stderr")
+    add_spec_options(sw, speed=False)
 
 
 def apply_settings(bridge: object, vehicle: object, items: Sequence[str]) -> tuple[object, object]:
@@ -289,6 +311,63 @@ def _measured_json(record: object, result: object, series: str) -> str:
     return json.dumps({**c.to_dict(), "record": record.source}, indent=2) + "\n"  # type: ignore
 
 
+def _sweep(args: argparse.Namespace) -> int:
+    from .sweep import SweepError, check_folder, connect, parse_speeds, sweep
+
+    spec, case_speeds = spec_from_args(args)
+    try:
+        text = args.speeds if args.speeds is not None else (case_speeds or "5:130:1")
+        speeds = parse_speeds(text, "--speeds")
+        spec = spec.replace(speed_kmh=speeds[0])  # type: ignore[attr-defined]
+        if args.workers is not None and args.workers < 1:
+            raise UsageError(f"--workers must be >= 1 (got {args.workers})")
+        if args.workers is not None and args.scheduler is not None:
+            raise UsageError("--workers and --scheduler exclude each other (the cluster has "
+                             "its own workers)")
+        if not args.connect_timeout > 0:
+            raise UsageError(f"--connect-timeout must be > 0 s (got {args.connect_timeout:g})")
+        check_folder(args.out, spec, speeds, resume=args.resume)
+    except ValueError as err:  # SweepError too
+        raise UsageError(_cli_names(str(err))) from None
+    out, created = _check_writable(args.out)
+    client = None
+    try:
+        if args.scheduler is not None:
+            try:
+                client = connect(args.scheduler, timeout=args.connect_timeout)
+            except (ConnectionError, ImportError) as err:
+                raise UsageError(f"--scheduler: {err}") from None
+        try:
+            res = sweep(spec, speeds, out=out, resume=args.resume, client=client,
+                        workers=args.workers, progress=not args.no_progress)
+        except SweepError as err:
+            raise UsageError(str(err)) from None
+    except BaseException:
+        if created:
+            _remove_empty(out)  # only if nothing was written into it
+        raise
+    finally:
+        if client is not None:
+            client.close()
+    where = (f"Dask scheduler {args.scheduler}" if client is not None else
+             f"{res.stats['workers']} local worker(s)")
+    print(f"exu-vbi sweep: {spec.model.name} bridge, {len(speeds)} speeds "
+          f"{min(speeds):g}-{max(speeds):g} km/h: {len(res.computed)} computed, "
+          f"{len(speeds) - len(res.computed)} already done, {len(res.errors)} failed; "
+          f"{res.seconds:.1f} s on {where}")
+    print(f"w_s = {1e3 * res.w_static:.6f} mm (front axle at {res.x_static:.3f} m), "
+          f"T(1) = {res.first_period:.6f} s ({1 / res.first_period:.4f} Hz)")
+    if res.rows:
+        top = max(res.rows, key=lambda r: r["delta"])
+        print(f"largest delta {top['delta']:.4f} at {top['speed_kmh']:g} km/h "
+              f"(w_max,1,1 = {top['w_max_mm']:.6f} mm, x_GC/l1 = {top['x_gc_over_l1']:.3f})")
+    for s, msg in sorted(res.errors.items()):
+        print(f"exu-vbi sweep: {s:g} km/h failed: {msg}", file=sys.stderr)
+    names = "sweep.csv" + (", sweep_errors.csv" if res.errors else "")
+    print(f"wrote {', '.join(str(out / n) for n in names.split(', '))}")
+    return 0 if res.ok else 1
+
+
 _CLI_NAMES = {"speed must": "--speed must", "step must": "--step must",
               "output_step must": "--output-step must", "solver must": "--solver must",
               "load_distribution must": "--load-distribution must",
@@ -317,6 +396,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return EXIT_USAGE
         if args.command == "run":
             return _run(args)
+        if args.command == "sweep":
+            return _sweep(args)
         raise UsageError(f"unknown command {args.command!r}")
     except UsageError as err:
         print(f"exu-vbi: error: {err}", file=sys.stderr)

@@ -105,3 +105,13 @@ def comparison_csv(rows: list[Comparison]) -> str:
     lines += [f"{r.quantity},{r.value:.6f},{r.time:.6f},{r.paper_value},{r.paper_time},"
               f"{r.diff:.6f},{r.diff_percent:.4f},{r.dt:.6f}" for r in rows]
     return "\n".join(lines) + "\n"
+
+
+# §7.1, Fig. 6: 2-DOF (classical) minus FEM (ADINA) w_max,1,1, deflections signed (down
+# negative), so a negative difference means the FEM deflection is the smaller one
+FIG6_MAX_NEGATIVE = (-0.0305, 75.0)  # (mm, km/h)
+FIG6_MAX_POSITIVE = (+0.0124, 110.0)  # (mm, km/h)
+FIG6_ZERO_AT = 50.0  # km/h
+FIG6_FEM_SMALLER = (1.0, 80.0)  # km/h, "the FEM model gives smaller displacement values"
+FIG6_FEM_LARGER = (80.0, 130.0)  # km/h
+SWEEP_SPEEDS = {"2dof": "5:130:1", "fem": "5:130:5"}  # km/h, §7.1
