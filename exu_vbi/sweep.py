@@ -127,7 +127,7 @@ def check_speeds(speeds: str | Iterable[float], name: str = "speeds") -> tuple[f
 # -----------------------------------------------------------------------------------------
 def span1_window(spec: RunSpec) -> tuple[float, float]:
     """Times (s) between which the centre of gravity is on span 1 (0 <= x_GC <= l1)."""
-    a, l1, e = spec.vehicle.a, spec.bridge.spans[0], spec.speed
+    a, l1, e = spec.vehicle.gc_offset, spec.bridge.spans[0], spec.speed
     return max(0.0, (a - spec.x0) / e), (l1 + a - spec.x0) / e
 
 
@@ -147,7 +147,7 @@ def span1_maximum(result: SimulationResult, spec: RunSpec) -> dict[str, float]:
     t, w = peak(result.time, result["mid1_mm"], "min", window=(t0, t1))
     if not math.isfinite(w):
         raise ValueError("no output sample while the centre of gravity is on span 1")
-    x_gc = spec.x0 + spec.speed * t - spec.vehicle.a
+    x_gc = spec.x0 + spec.speed * t - spec.vehicle.gc_offset
     return {"w_max_mm": -w, "t_max_s": t, "x_gc_over_l1": x_gc / spec.bridge.spans[0]}
 
 

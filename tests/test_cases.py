@@ -89,3 +89,20 @@ def test_verification_cases_run_from_the_cli(tmp_path, name):
     assert main(["run", "--case", str(CASES[0].parent / f"{name}.toml"),
                  "--out", str(tmp_path / name)]) == 0
     assert (tmp_path / name / "extremes.csv").exists()
+
+
+def test_fryba_sweep_case_gives_the_daf_table(tmp_path):
+    import csv
+
+    from exu_vbi.analytic import fryba_daf
+
+    out = tmp_path / "fryba"
+    assert main(["sweep", "--case", str(CASES[0].parent / "fryba_sweep.toml"), "--out", str(out),
+                 "--no-progress"]) == 0
+    with open(out / "sweep.csv") as fh:
+        rows = list(csv.DictReader(fh))
+    assert len(rows) == 9
+    for r in rows:
+        alpha = float(r["alpha"])
+        # the sweep's delta is Fryba's DAF (issue 5: 1 % of the series)
+        assert float(r["delta"]) == pytest.approx(fryba_daf(alpha), rel=0.01), alpha
