@@ -106,6 +106,14 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--measured-sign", type=_float("--measured-sign"), default=1.0,
                      metavar="+-1", help="-1 if the sensor reads downward deflections positive")
     _add_sweep_parser(sub)
+    pp = sub.add_parser("paper", help="reproduce every table and figure of the paper into DIR, "
+                        "with DIR/report.md")
+    pp.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    pp.add_argument("--quick", action="store_true",
+                    help="coarse speed sweeps (5 speeds each; for CI), everything else in full")
+    pp.add_argument("--workers", type=_int("--workers"), default=None, metavar="N",
+                    help="sweep worker processes (default: the number of cores)")
+    pp.add_argument("--no-progress", action="store_true", help="no progress bars on stderr")
     return p
 
 
@@ -368,6 +376,22 @@ def _sweep(args: argparse.Namespace) -> int:
     return 0 if res.ok else 1
 
 
+def _paper(args: argparse.Namespace) -> int:
+    from .reproduce import reproduce_paper
+
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers must be >= 1 (got {args.workers})")
+    out, _ = _check_writable(args.out)
+
+    def log(msg: str) -> None:
+        print(msg, flush=True)
+
+    # a result outside its tolerance is a finding of the report, not an error of the command
+    reproduce_paper(out, quick=args.quick, workers=args.workers, log=log,
+                    progress=not args.no_progress)
+    return 0
+
+
 _CLI_NAMES = {"speed must": "--speed must", "step must": "--step must",
               "output_step must": "--output-step must", "solver must": "--solver must",
               "load_distribution must": "--load-distribution must",
@@ -398,6 +422,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _run(args)
         if args.command == "sweep":
             return _sweep(args)
+        if args.command == "paper":
+            return _paper(args)
         raise UsageError(f"unknown command {args.command!r}")
     except UsageError as err:
         print(f"exu-vbi: error: {err}", file=sys.stderr)

@@ -15,9 +15,7 @@ import argparse
 import sys
 from pathlib import Path
 
-import exu_vbi as vbi
-from exu_vbi.paper import TABLE1, compare_table1, comparison_csv, format_comparison
-from exu_vbi.plots import FIGURE_POINTS, plot_history, save
+from exu_vbi.reproduce import table1_classical
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -26,29 +24,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--out", default="out/table1_classical")
     ap.add_argument("--load-distribution", default="sine", choices=("sine", "linear"))
     args = ap.parse_args(argv)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-
-    # parameters -> build + solve -> result
-    model = vbi.ClassicalModel(load_distribution=args.load_distribution)
-    res = vbi.simulate(vbi.paper_bridge(), vbi.tatra_815(), 70.0, model=model)
-    res.save(out / "run")
-
-    # post-process: the table beside the paper's values
-    rows = compare_table1(res.extremes(), "classical")
-    print(format_comparison(rows, f"Table 1, classical model, 70 km/h "
-                                  f"({args.load_distribution} load distribution)"))
-    (out / "table1_classical.csv").write_text(comparison_csv(rows))
-
-    # plot: Figs. 8-12 with the paper's extremes marked
-    for fig, (name, title) in FIGURE_POINTS.items():
-        marks = [(TABLE1[q].classical[1], TABLE1[q].classical[0], f"paper {q}")
-                 for q in TABLE1 if q.startswith(name.replace("_mm", ""))]
-        ax = plot_history([("classical (exu_vbi)", res)], name, marks=marks,
-                          title=f"Fig. {fig}. {title}, 70 km/h")
-        save(ax, str(out / f"fig{fig:02d}.png"))
-    print(f"wrote {out}/table1_classical.csv, {out}/fig08.png ... fig12.png, {out}/run/")
-    return 0
+    rows = table1_classical(Path(args.out), args.load_distribution)
+    print(f"wrote {args.out}/table1_classical.csv, fig08.png ... fig12.png, run/")
+    return 0 if all(r.verdict == "pass" for r in rows) or args.load_distribution != "sine" \
+        else 1
 
 
 if __name__ == "__main__":

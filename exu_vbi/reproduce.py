@@ -1,0 +1,503 @@
+"""Reproduce the paper: every table and figure, each beside the paper's values, and a report.
+
+One function per part of the paper; the model scripts in ``models/`` and ``exu-vbi paper``
+call these. Each part writes its CSV tables and PNG figures into its folder and returns
+:class:`Row` s - our value beside the paper's, with the tolerance the issues state and a
+verdict computed from it - for ``report.md``.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from . import paper
+from .analysis import largest_static_deflection, natural_frequencies
+from .params import ClassicalModel, FemModel, lab_beam, paper_bridge, tatra_815
+from .simulation import simulate
+from .spec import RunSpec
+
+QUICK_SPEEDS = "5,50,70,75,110"  # km/h: the low-speed limit and the speeds §7.1 names
+
+
+@dataclass(frozen=True)
+class Row:
+    """One line of the report: ours beside the paper's and the verdict."""
+
+    part: str
+    quantity: str
+    ours: str
+    reference: str
+    tolerance: str
+    verdict: str
+
+
+def _rel_verdict(ours: float, ref: float, tol: float) -> str:
+    return "pass" if abs(ours - ref) <= tol * abs(ref) else "FAIL"
+
+
+def _abs_verdict(ours: float, ref: float, tol: float) -> str:
+    return "pass" if abs(ours - ref) <= tol else "FAIL"
+
+
+def _say(log: Callable[[str], None] | None, msg: str) -> None:
+    if log is not None:
+        log(msg)
+
+
+# ---------------------------------------------------------------------------------------
+# Table 1 and Figs. 8-12
+# ---------------------------------------------------------------------------------------
+def table1_classical(out: Path, load_distribution: str = "sine",
+                     log: Callable[[str], None] | None = print) -> list[Row]:
+    """Table 1's classical column and Figs. 8-12 (2-DOF model, 70 km/h)."""
+    from .plots import FIGURE_POINTS, plot_history, save
+
+    out.mkdir(parents=True, exist_ok=True)
+    res = simulate(paper_bridge(), tatra_815(), 70.0,
+                   model=ClassicalModel(load_distribution=load_distribution))
+    res.save(out / "run")
+    rows = paper.compare_table1(res.extremes(), "classical")
+    _say(log, paper.format_comparison(rows, f"Table 1, classical model, 70 km/h "
+                                            f"({load_distribution} load distribution)"))
+    (out / "table1_classical.csv").write_text(paper.comparison_csv(rows))
+    for fig, (name, title) in FIGURE_POINTS.items():
+        marks = [(paper.TABLE1[q].classical[1], paper.TABLE1[q].classical[0], f"paper {q}")
+                 for q in paper.TABLE1 if q.startswith(name.replace("_mm", ""))]
+        ax = plot_history([("classical (exu_vbi)", res)], name, marks=marks,
+                          title=f"Fig. {fig}. {title}, 70 km/h")
+        save(ax, str(out / f"fig{fig:02d}.png"))
+    report = []
+    for r in rows:
+        bridge = r.quantity in paper.BRIDGE_ROWS
+        tol, ttol = (0.015, 0.01) if bridge else (0.005, 0.005)
+        v = _rel_verdict(r.value, r.paper_value, tol)
+        vt = _abs_verdict(r.time, r.paper_time, ttol)
+        report.append(Row("Table 1, classical", r.quantity,
+                          f"{r.value:+.6f} mm at {r.time:.4f} s",
+                          f"{r.paper_value:+.6f} mm at {r.paper_time:.4f} s",
+                          f"{100 * tol:g} %, {ttol:g} s",
+                          "pass" if v == vt == "pass" else "FAIL"
+                          + f" ({r.diff_percent:+.2f} %, {r.dt:+.4f} s)"))
+    return report
+
+
+def table1_fem_table2(out: Path, elements_per_span: int = 20, ancf: bool = False,
+                      log: Callable[[str], None] | None = print) -> list[Row]:
+    """Table 1's FEM column, Table 2 and Figs. 8-12 with both models (70 km/h)."""
+    from .plots import FIGURE_POINTS, plot_history, save
+
+    out.mkdir(parents=True, exist_ok=True)
+    fem_model = FemModel(elements_per_span=elements_per_span,
+                         formulation="ancf" if ancf else "hermite")
+    fem = simulate(speed_kmh=70.0, model=fem_model)
+    classical = simulate(speed_kmh=70.0, model="2dof")
+    fem.save(out / "run_fem")
+    classical.save(out / "run_classical")
+    rows = paper.compare_table1(fem.extremes(), "fem")
+    _say(log, paper.format_comparison(rows, "Table 1, FEM column (paper: ADINA), 70 km/h"))
+    (out / "table1_fem.csv").write_text(paper.comparison_csv(rows))
+    report = []
+    c_ext = {e.quantity: e for e in classical.extremes()}
+    for r in rows:
+        if r.quantity in paper.BRIDGE_ROWS:
+            ok = (_rel_verdict(r.value, r.paper_value, 0.02) == "pass"
+                  and _abs_verdict(r.time, r.paper_time, 0.02) == "pass")
+            report.append(Row("Table 1, FEM", r.quantity, f"{r.value:+.6f} mm at {r.time:.3f} s",
+                              f"{r.paper_value:+.6f} mm at {r.paper_time:.2f} s (ADINA)",
+                              "2 %, 0.02 s", ("pass" if ok else "FAIL")
+                              + f" ({r.diff_percent:+.2f} %, {r.dt:+.3f} s)"))
+        else:
+            c = paper.TABLE1[r.quantity].classical[0]
+            v = _rel_verdict(r.value, c, 0.06)
+            report.append(Row("Table 1, FEM", r.quantity, f"{r.value:+.6f} mm",
+                              f"ADINA {r.paper_value:+.6f}; classical column {c:+.6f}",
+                              "6 % of the classical column (ADINA's: reported only)",
+                              f"{v} ({100 * (r.value / c - 1):+.1f} % of classical, "
+                              f"{r.diff_percent:+.1f} % of ADINA)"))
+    _say(log, "\nTable 2, FEM minus classical, |FEM| - |classical| as in the paper")
+    lines = ["quantity,diff_mm,diff_percent_fem,dt_s,dt_percent_fem,paper_diff_mm,"
+             "paper_diff_percent_fem,paper_dt_s,paper_dt_percent_fem"]
+    for e in fem.extremes():
+        c = c_ext[e.quantity]
+        # the paper's Table 2 differences are of magnitudes: its "-v1" row is
+        # |w1| - |v1| = 1.123450 - 1.144642 = -0.021192 mm
+        d, dt = abs(e.value) - abs(c.value), e.time - c.time
+        dp, dtp = 100 * d / abs(e.value), 100 * dt / e.time
+        p = paper.TABLE2[e.quantity]
+        _say(log, f"  {e.quantity:<16}{d:>+11.6f} mm {dp:>+8.3f} %   paper {p[0]:>+10.6f} mm "
+                  f"{p[1]:>+9.3f} %")
+        lines.append(f"{e.quantity},{d:.6f},{dp:.4f},{dt:.6f},{dtp:.4f},{p[0]},{p[1]},{p[2]},"
+                     f"{p[3]}")
+        if e.quantity in paper.BRIDGE_ROWS:
+            verdict = "same sign" if (d > 0) == (p[0] > 0) else "different sign"
+            tol = "sign (the paper's two codes differ from one another)"
+        else:
+            verdict, tol = "reported", "none (ADINA's vehicle rows, VERIFICATION.md)"
+        report.append(Row("Table 2", e.quantity, f"{d:+.6f} mm ({dp:+.2f} % FEM)",
+                          f"{p[0]:+.6f} mm ({p[1]:+.2f} % FEM)", tol, verdict))
+    (out / "table2.csv").write_text("\n".join(lines) + "\n")
+    for fig, (name, title) in FIGURE_POINTS.items():
+        marks = [(paper.TABLE1[q].fem[1], paper.TABLE1[q].fem[0], f"ADINA {q}")
+                 for q in paper.TABLE1 if q.startswith(name.replace("_mm", ""))]
+        marks += [(paper.TABLE1[q].classical[1], paper.TABLE1[q].classical[0],
+                   f"paper classical {q}")
+                  for q in paper.TABLE1 if q.startswith(name.replace("_mm", ""))]
+        ax = plot_history([("FEM (exu_vbi)", fem), ("classical (exu_vbi)", classical)], name,
+                          marks=marks, title=f"Fig. {fig}. {title}, 70 km/h")
+        save(ax, str(out / f"fig{fig:02d}_both.png"))
+    return report
+
+
+# ---------------------------------------------------------------------------------------
+# Figs. 4-7, §7.1
+# ---------------------------------------------------------------------------------------
+def fig6_difference(classical: object, fem: object) -> tuple[np.ndarray, np.ndarray]:
+    """Speeds both sweeps have, and 2-DOF minus FEM w_max,1,1 with the paper's signs (mm)."""
+    a = {r["speed_kmh"]: r["w_max_mm"] for r in classical.rows}  # type: ignore[attr-defined]
+    speeds = np.array([r["speed_kmh"] for r in fem.rows  # type: ignore[attr-defined]
+                       if r["speed_kmh"] in a])
+    # the paper's deflections are down negative: (-w_2dof) - (-w_fem)
+    diff = np.array([fem.row(s)["w_max_mm"] - a[s] for s in speeds])  # type: ignore
+    return speeds, diff
+
+
+def sign_ranges(speeds: np.ndarray, values: np.ndarray, sign: float) -> str:
+    """The speed ranges where values have ``sign``, e.g. '5-30, 40 km/h'."""
+    parts, start = [], None
+    for i, (s, v) in enumerate(zip(speeds, values, strict=True)):
+        if np.sign(v) == sign and start is None:
+            start = s
+        if start is not None and (i == len(speeds) - 1 or np.sign(values[i + 1]) != sign):
+            parts.append(f"{start:g}" if start == s else f"{start:g}-{s:g}")
+            start = None
+    return (", ".join(parts) + " km/h") if parts else "none"
+
+
+def zero_crossings(speeds: np.ndarray, values: np.ndarray) -> list[float]:
+    """Speeds where values change sign (linear interpolation between neighbours)."""
+    out = []
+    for i in range(len(speeds) - 1):
+        v0, v1 = values[i], values[i + 1]
+        if v0 == 0.0:
+            out.append(float(speeds[i]))
+        elif v0 * v1 < 0.0:
+            out.append(float(speeds[i] + (speeds[i + 1] - speeds[i]) * v0 / (v0 - v1)))
+    return out
+
+
+def statements(classical: object, fem: object) -> list[tuple[str, str, str]]:
+    """§7.1's statements about Fig. 6 and Fig. 7: (statement, paper, exu_vbi)."""
+    s, d = fig6_difference(classical, fem)
+    i_min, i_max = int(np.argmin(d)), int(np.argmax(d))
+    zeros = zero_crossings(s, d)
+    at50 = f"; at 50 km/h {d[s == 50.0][0]:+.4f} mm" if 50.0 in s else ""
+    lo, hi = paper.FIG6_FEM_SMALLER, paper.FIG6_FEM_LARGER
+    out = [
+        ("max negative difference", f"{paper.FIG6_MAX_NEGATIVE[0]:+.4f} mm at "
+         f"{paper.FIG6_MAX_NEGATIVE[1]:g} km/h", f"{d[i_min]:+.4f} mm at {s[i_min]:g} km/h"),
+        ("max positive difference", f"{paper.FIG6_MAX_POSITIVE[0]:+.4f} mm at "
+         f"{paper.FIG6_MAX_POSITIVE[1]:g} km/h", f"{d[i_max]:+.4f} mm at {s[i_max]:g} km/h"),
+        ("difference zero", f"at {paper.FIG6_ZERO_AT:g} km/h",
+         ("sign changes at " + ", ".join(f"{z:.1f}" for z in zeros) + " km/h" if zeros
+          else "no sign change") + at50),
+        ("FEM smaller (difference < 0)", f"{lo[0]:g}-{lo[1]:g} km/h", sign_ranges(s, d, -1.0)),
+        ("FEM larger (difference > 0)", f"{hi[0]:g}-{hi[1]:g} km/h", sign_ranges(s, d, +1.0)),
+    ]
+    for name, res in (("2-DOF", classical), ("FEM", fem)):
+        r = res.rows[0]  # type: ignore[attr-defined]
+        out.append((f"delta at {r['speed_kmh']:g} km/h, {name}", "-> 1", f"{r['delta']:.5f}"))
+    dl, env = fem.column("delta"), fem.column("delta_env")  # type: ignore[attr-defined]
+    k = int(np.argmax(dl / env))
+    out.append(("FEM delta under delta_env (Fig. 7)", "envelope",
+                f"{int(np.sum(dl <= env))} of {len(dl)} speeds; largest delta/delta_env "
+                f"{dl[k] / env[k]:.4f} at {fem.rows[k]['speed_kmh']:g} km/h"))  # type: ignore
+    return out
+
+
+def speed_sweeps(out: Path, quick: bool = False, workers: int | None = None,
+                 log: Callable[[str], None] | None = print, progress: bool = True) -> list[Row]:
+    """Figs. 4-7 and §7.1's statements: both sweeps (2-DOF every 1 km/h, FEM every 5)."""
+    from .plots import plot_series, save
+    from .sweep import sweep
+
+    out.mkdir(parents=True, exist_ok=True)
+    sweeps = {}
+    for name in ("2dof", "fem"):
+        speeds = QUICK_SPEEDS if quick else paper.SWEEP_SPEEDS[name]
+        folder = out / (f"quick_{name}" if quick else f"sweep_{name}")
+        r = sweep(RunSpec(model=name), speeds, out=folder, resume=True, workers=workers,
+                  progress=progress)
+        if r.errors:
+            raise RuntimeError(f"{name} sweep: " + "; ".join(
+                f"{s:g} km/h: {m}" for s, m in r.errors.items()))
+        sweeps[name] = r
+        _say(log, f"{name}: {len(r.rows)} speeds, {len(r.computed)} computed in "
+                  f"{r.seconds:.1f} s; w_s = {1e3 * r.w_static:.4f} mm, T(1) = "
+                  f"{r.first_period:.5f} s ({1 / r.first_period:.4f} Hz)")
+    cl, fem = sweeps["2dof"], sweeps["fem"]
+    s6, d6 = fig6_difference(cl, fem)
+    fem_by = {r["speed_kmh"]: r for r in fem.rows}
+    lines = ["speed_kmh,w_max_2dof_mm,w_max_fem_mm,diff_2dof_minus_fem_mm,x_gc_over_l1_2dof,"
+             "x_gc_over_l1_fem,delta_2dof,delta_fem,alpha_fem,delta_env_fem"]
+    for r in cl.rows:
+        f = fem_by.get(r["speed_kmh"])
+        fem_part = (f"{f['w_max_mm']:.6f},{f['w_max_mm'] - r['w_max_mm']:+.6f},"
+                    f"{r['x_gc_over_l1']:.5f},{f['x_gc_over_l1']:.5f},{r['delta']:.6f},"
+                    f"{f['delta']:.6f},{f['alpha']:.6f},{f['delta_env']:.6f}") if f else (
+            f",,{r['x_gc_over_l1']:.5f},,{r['delta']:.6f},,,")
+        lines.append(f"{r['speed_kmh']:g},{r['w_max_mm']:.6f},{fem_part}")
+    (out / "fig04_07.csv").write_text("\n".join(lines) + "\n")
+    table = statements(cl, fem)
+    (out / "section7_1.csv").write_text("statement,paper,exu_vbi\n" + "".join(
+        f'"{a}","{b}","{c}"\n' for a, b, c in table))
+    _say(log, "\n§7.1, Figs. 6-7: the paper beside exu_vbi (difference = 2-DOF minus FEM, "
+              "deflections down negative)")
+    for a, b, c in table:
+        _say(log, f"  {a:<36}{b:<26}{c}")
+
+    V = "vehicle speed V [km/h]"
+    ax = plot_series([("2-DOF (classical) model", cl.column("speed_kmh"),
+                       cl.column("w_max_mm"), ".-"),
+                      ("FEM model", fem.column("speed_kmh"), fem.column("w_max_mm"), "o-")],
+                     xlabel=V, ylabel="w_max,1,1, downward [mm]",
+                     title="Fig. 4. Maximum mid-span-1 deflection, vehicle on span 1")
+    save(ax, str(out / "fig04.png"))
+    ax = plot_series([("2-DOF model", cl.column("speed_kmh"), cl.column("x_gc_over_l1"), ".-"),
+                      ("FEM model", fem.column("speed_kmh"), fem.column("x_gc_over_l1"), "o")],
+                     xlabel=V, ylabel="x_GC / l1 [-]",
+                     title="Fig. 5. Position of the centre of gravity at w_max,1,1")
+    save(ax, str(out / "fig05.png"))
+    ax = plot_series([("2-DOF minus FEM (deflections down negative)", s6, d6, "o-")],
+                     xlabel=V, ylabel="difference [mm]", zero_line=True,
+                     title="Fig. 6. Differences of the dynamic displacements")
+    ax.plot([paper.FIG6_MAX_NEGATIVE[1], paper.FIG6_MAX_POSITIVE[1], paper.FIG6_ZERO_AT],
+            [paper.FIG6_MAX_NEGATIVE[0], paper.FIG6_MAX_POSITIVE[0], 0.0], "x", ms=8,
+            mew=2, label="paper, §7.1")
+    ax.legend(fontsize=8, loc="best")
+    save(ax, str(out / "fig06.png"))
+    ax = plot_series([("delta, FEM model", fem.column("speed_kmh"), fem.column("delta"), "o"),
+                      ("delta, 2-DOF model", cl.column("speed_kmh"), cl.column("delta"), "-"),
+                      ("delta_env = 1/(1 - 0.65 alpha)", fem.column("speed_kmh"),
+                       fem.column("delta_env"), "--")],
+                     xlabel=V, ylabel="dynamic coefficient [-]",
+                     title="Fig. 7. Dynamic coefficient and its envelope")
+    save(ax, str(out / "fig07.png"))
+
+    rows = [Row("Figs. 4-7", "w_s, 2-DOF [mm]", f"{1e3 * cl.w_static:.5f}",
+                f"{paper.STATIC_MAX_MM['2dof']:.4f} (VERIFICATION.md)", "5e-5 mm",
+                _abs_verdict(1e3 * cl.w_static, paper.STATIC_MAX_MM["2dof"], 5e-5)),
+            Row("Figs. 4-7", "w_s, FEM [mm]", f"{1e3 * fem.w_static:.5f}",
+                f"{paper.STATIC_MAX_MM['fem']:.4f} (VERIFICATION.md)", "2e-4 mm",
+                _abs_verdict(1e3 * fem.w_static, paper.STATIC_MAX_MM["fem"], 2e-4)),
+            Row("Figs. 4-7", "f1, 2-DOF [Hz]", f"{1 / cl.first_period:.5f}",
+                f"{paper.FREQ_2DOF[0]}", "5e-5 Hz",
+                _abs_verdict(1 / cl.first_period, paper.FREQ_2DOF[0], 5e-5)),
+            Row("Figs. 4-7", "f1, FEM [Hz]", f"{1 / fem.first_period:.5f}",
+                f"{paper.FREQ_BEAM[0]}", "0.5 %",
+                _rel_verdict(1 / fem.first_period, paper.FREQ_BEAM[0], 5e-3))]
+    for name, res in (("2-DOF", cl), ("FEM", fem)):
+        d5 = res.rows[0]["delta"]
+        rows.append(Row("Figs. 4-7", f"delta at {res.rows[0]['speed_kmh']:g} km/h, {name}",
+                        f"{d5:.5f}", "-> 1 as V -> 0", "1 %", _abs_verdict(d5, 1.0, 0.01)))
+    for name, res, col in (("2-DOF", cl, "classical"), ("FEM", fem, "fem")):
+        if 70.0 in res.speeds:
+            w = res.row(70.0)["w_max_mm"]
+            ref = -getattr(paper.TABLE1["mid1_min"], col)[0]
+            rows.append(Row("Figs. 4-7", f"w_max,1,1 at 70 km/h, {name} [mm]", f"{w:.6f}",
+                            f"{ref:.6f} (Table 1)", "1.5 %", _rel_verdict(w, ref, 0.015)))
+    dl, env = fem.column("delta"), fem.column("delta_env")
+    rows.append(Row("Fig. 7", "FEM delta under delta_env", f"{int(np.sum(dl <= env))} of "
+                    f"{len(dl)} speeds", "all speeds", "all", "pass" if np.all(dl <= env)
+                    else "FAIL"))
+    i_min = int(np.argmin(d6))
+    rows.append(Row("Fig. 6", "speed of the largest negative difference",
+                    f"{s6[i_min]:g} km/h ({d6[i_min]:+.4f} mm)",
+                    f"{paper.FIG6_MAX_NEGATIVE[1]:g} km/h ({paper.FIG6_MAX_NEGATIVE[0]:+.4f} mm)",
+                    "10 km/h", _abs_verdict(float(s6[i_min]), paper.FIG6_MAX_NEGATIVE[1], 10.0)
+                    + " (see 'What differs and why')"))
+    size = float(np.max(np.abs(d6)))
+    rows.append(Row("Fig. 6", "size of the differences", f"largest {size:.4f} mm",
+                    "hundredths of a mm (max 0.0305)", "< 0.05 mm",
+                    "pass" if size < 0.05 else "FAIL"))
+    return rows
+
+
+# ---------------------------------------------------------------------------------------
+# Fig. 16, the laboratory beam
+# ---------------------------------------------------------------------------------------
+def lab_fig16(out: Path, measured: str | None = None, measured_sign: float = 1.0,
+              log: Callable[[str], None] | None = print) -> list[Row]:
+    """The numerical side of Fig. 16 with both bridge models; a measured record if given."""
+    from .measured import compare, load_record
+    from .plots import plot_history, save
+
+    out.mkdir(parents=True, exist_ok=True)
+    lab = lab_beam()
+    bridge, load = lab.bridge(), lab.load()
+    runs, summary = {}, {}
+    for name, model in (("fem", FemModel()), ("2dof", "2dof")):
+        res = simulate(bridge, load, lab.speed_kmh, model=model)
+        res.save(out / f"run_{name}")
+        spec = RunSpec(bridge=bridge, vehicle=load, model=model, speed_kmh=lab.speed_kmh)
+        ws, _ = largest_static_deflection(spec)
+        f1 = float(natural_frequencies(bridge, model, 1)[0])
+        w = -res.extreme("mid1_min").value
+        summary[name] = {"f1_Hz": f1, "w_static_mm": 1e3 * ws, "w_max_mm": w,
+                         "delta": w / (1e3 * ws),
+                         "alpha": (1 / f1) / (2 * bridge.spans[0] / lab.speed)}
+        runs[name] = res
+    P = load.m * load.g
+    closed = 23 * P * bridge.spans[0] ** 3 / (1536 * bridge.EI)
+    f1_closed = (np.pi / bridge.spans[0]) ** 2 * np.sqrt(bridge.EI / bridge.mu) / (2 * np.pi)
+    _say(log, f"lab beam: EI = {bridge.EI:.1f} N m^2, mu = {bridge.mu:.4f} kg/m, "
+              f"23Pl^3/1536EI = {1e3 * closed:.5f} mm")
+    for name, s in summary.items():
+        _say(log, f"  {name:>4}: f1 {s['f1_Hz']:.3f} Hz, alpha {s['alpha']:.4f}, w_static "
+                  f"{s['w_static_mm']:.5f} mm, w_max {s['w_max_mm']:.5f} mm, "
+                  f"delta {s['delta']:.4f}")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 1, figsize=(7.5, 6.0), sharex=True, layout="constrained")
+    labelled = [("FEM", runs["fem"]), ("classical 2-DOF", runs["2dof"])]
+    plot_history(labelled, "mid1_mm", ax=axes[0],
+                 title="Fig. 16. Lab beam, 220 g at 0.70731 m/s: mid-span 1")
+    plot_history(labelled, "mid2_mm", ax=axes[1], title="mid-span 2")
+    rows = []
+    if measured:
+        rec = load_record(measured, sign=measured_sign)
+        c = compare(rec, runs["fem"].time, runs["fem"]["mid1_mm"])
+        axes[0].plot(rec.time + c.shift_s, rec.value, "k.", ms=2, label="measured (aligned)")
+        axes[0].legend(fontsize=8)
+        summary["measured"] = c.to_dict()
+        _say(log, f"  measured vs FEM mid-span 1: shift {c.shift_s:+.4f} s, RMS "
+                  f"{c.rms_mm:.4g} mm, peak {c.peak_measured_mm:.4g} vs "
+                  f"{c.peak_simulated_mm:.4g} mm")
+        rows.append(Row("Fig. 16", "measured vs FEM, RMS difference", f"{c.rms_mm:.4g} mm",
+                        "the measured record", "reported", "reported"))
+    save(axes[0], str(out / "fig16.png"))
+    (out / "fig16_summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+    t = runs["fem"].time
+    table = np.column_stack([t, runs["fem"]["mid1_mm"], runs["fem"]["mid2_mm"],
+                             np.interp(t, runs["2dof"].time, runs["2dof"]["mid1_mm"]),
+                             np.interp(t, runs["2dof"].time, runs["2dof"]["mid2_mm"])])
+    np.savetxt(out / "fig16.csv", table, delimiter=",", fmt="%.8g",
+               header="time_s,fem_mid1_mm,fem_mid2_mm,2dof_mid1_mm,2dof_mid2_mm", comments="")
+    from .analysis import static_response
+
+    w_parked = -static_response(RunSpec(bridge=bridge, vehicle=load, model=FemModel(),
+                                        speed_kmh=lab.speed_kmh),
+                                np.array([bridge.spans[0] / 2])).deflection[0, 0]
+    rows = [Row("Fig. 16", "static mid-span deflection, parked mass, FEM [mm]",
+                f"{1e3 * w_parked:.5f}", f"{1e3 * closed:.5f} (23Pl^3/1536EI)", "0.5 %",
+                _rel_verdict(w_parked, closed, 5e-3)),
+            Row("Fig. 16", "first frequency, FEM [Hz]", f"{summary['fem']['f1_Hz']:.3f}",
+                f"{f1_closed:.3f} (closed form)", "0.5 %",
+                _rel_verdict(summary["fem"]["f1_Hz"], f1_closed, 5e-3))] + rows
+    for name in ("fem", "2dof"):
+        d = summary[name]["delta"]
+        rows.append(Row("Fig. 16", f"delta at 0.70731 m/s, {name}", f"{d:.4f}",
+                        "near-static: 1", "2 %", _abs_verdict(d, 1.0, 0.02)))
+    return rows
+
+
+# ---------------------------------------------------------------------------------------
+# all of it
+# ---------------------------------------------------------------------------------------
+ACCOUNT = """\
+## What differs and why
+
+- **Table 1, classical column** agrees within 0.25-1.1 % (bridge) and 0.02 % (vehicle) with the
+  sine load distribution Phi_F = Phi_v, which is what reproduces Table 1 (VERIFICATION.md);
+  the hat function that §2.1 describes gives bridge extremes about 9 % smaller
+  (`--load-distribution linear`).
+- **Table 1, FEM column**: our Bernoulli-Euler beam reproduces ADINA's bridge rows within
+  1.5 %. ADINA's *vehicle* rows are 21-54 % away from the classical model, although the bridges
+  agree to 1-4 %; the same lorry on our beam stays within about 5 % of the classical column,
+  so those rows are reported beside both columns, not matched.
+- **Table 2** follows: the signs of the bridge rows agree, the sizes of the vehicle rows do not.
+- **Fig. 6**: both our curves come from one code (same lorry, contact, integrator, initial
+  state); the paper's from two (MATLAB ode45 and ADINA). Ours differ by a static offset
+  (w_s 1.0933 against 1.0895 mm) and by the beam's 0.7 % higher f1 and higher modes, which
+  move the jumps of Fig. 5; the paper's two codes already differ by 0.021 mm at 70 km/h.
+  We reproduce the size of the differences (hundredths of a mm) and the FEM being smaller at
+  low speed and at 75 km/h, not the FEM being larger at 80-130 km/h; nothing is tuned.
+- **Fig. 16**: the paper gives no material, damping or section orientation and no measured
+  data in numbers; the lab preset's assumptions are stated in `exu_vbi.params.LabBeam`; at
+  0.70731 m/s the record is near-static with both models, as the paper's.
+"""
+
+
+def reproduce_paper(out: Path, quick: bool = False, workers: int | None = None,
+                    log: Callable[[str], None] | None = print,
+                    progress: bool = True) -> Path:
+    """Every table and figure of the paper into ``out``, and ``out/report.md``."""
+    out.mkdir(parents=True, exist_ok=True)
+    t_all = time.perf_counter()
+    parts = [
+        ("Table 1 classical column, Figs. 8-12 (2-DOF, 70 km/h)",
+         lambda: table1_classical(out / "table1_classical", log=None)),
+        ("Table 1 FEM column, Table 2, Figs. 8-12 (both models)",
+         lambda: table1_fem_table2(out / "table1_fem_table2", log=None)),
+        ("Figs. 4-7: speed sweeps" + (" (quick: 5 speeds)" if quick else
+                                      " (126 + 26 speeds)"),
+         lambda: speed_sweeps(out / "fig04_07", quick=quick, workers=workers, log=None,
+                              progress=progress)),
+        ("Fig. 16: laboratory beam", lambda: lab_fig16(out / "fig16", log=None)),
+    ]
+    rows: list[Row] = []
+    timings = []
+    for k, (title, fn) in enumerate(parts, start=1):
+        _say(log, f"[{k}/{len(parts)}] {title} ...")
+        t0 = time.perf_counter()
+        rows += fn()
+        timings.append((title, time.perf_counter() - t0))
+        _say(log, f"[{k}/{len(parts)}] done in {timings[-1][1]:.1f} s")
+    total = time.perf_counter() - t_all
+    _write_report(out, rows, timings, total, quick)
+    n_fail = sum(r.verdict.startswith("FAIL") for r in rows)
+    _say(log, f"report: {out / 'report.md'} ({len(rows)} results, {n_fail} outside tolerance; "
+              f"{total:.1f} s)")
+    return out / "report.md"
+
+
+def _write_report(out: Path, rows: list[Row], timings: list[tuple[str, float]], total: float,
+                  quick: bool) -> None:
+    from . import __version__
+
+    import exudyn
+
+    lines = [f"# exu_vbi reproduction of {paper.CITATION}", "",
+             f"exu_vbi {__version__}, Exudyn {exudyn.__version__}; "
+             f"{'quick mode (coarse sweeps); ' if quick else ''}{total:.1f} s in all.", "",
+             "Each result beside the paper's value, with the tolerance the project states and "
+             "the verdict computed from it.", "",
+             "| part | quantity | exu_vbi | paper / reference | tolerance | verdict |",
+             "|---|---|---|---|---|---|"]
+    lines += [f"| {r.part} | {r.quantity} | {r.ours} | {r.reference} | {r.tolerance} | "
+              f"{r.verdict} |" for r in rows]
+    lines += ["", "## Files", "",
+              "| paper | files |", "|---|---|",
+              "| Table 1 (classical), Figs. 8-12 | `table1_classical/table1_classical.csv`, "
+              "`table1_classical/fig08.png` ... `fig12.png` |",
+              "| Table 1 (FEM), Table 2, Figs. 8-12 (both models) | "
+              "`table1_fem_table2/table1_fem.csv`, `table1_fem_table2/table2.csv`, "
+              "`table1_fem_table2/fig08_both.png` ... `fig12_both.png` |",
+              "| Figs. 4-7, §7.1 | `fig04_07/fig04.png` ... `fig07.png`, `fig04_07/fig04_07.csv`,"
+              " `fig04_07/section7_1.csv` |",
+              "| Fig. 16 (numerical side) | `fig16/fig16.png`, `fig16/fig16.csv`, "
+              "`fig16/fig16_summary.json` |", "",
+              ACCOUNT, "## Timings", ""]
+    lines += [f"- {t}: {s:.1f} s" for t, s in timings]
+    (out / "report.md").write_text("\n".join(lines) + "\n")
+    with open(out / "report.csv", "w") as fh:
+        fh.write("part,quantity,exu_vbi,reference,tolerance,verdict\n")
+        for r in rows:
+            fh.write(",".join('"' + str(v).replace('"', "'") + '"' for v in
+                              (r.part, r.quantity, r.ours, r.reference, r.tolerance,
+                               r.verdict)) + "\n")
