@@ -54,7 +54,7 @@ def main() -> int:
     rows = []
     for label, model, solver in cases:
         vbi.simulate(speed_kmh=70, model=model, solver=solver)  # warm-up
-        tb, res = best(lambda: vbi.simulate(speed_kmh=70, model=model, solver=solver),
+        tb, res = best(lambda m=model, s=solver: vbi.simulate(speed_kmh=70, model=m, solver=s),
                        args.repeat)
         rows.append((label, tb, err(res.time, res["mid1_mm"])))
     if not args.skip_scipy:

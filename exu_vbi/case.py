@@ -34,10 +34,11 @@ The Tatra 815 and the presets bring their own values; other vehicles need all of
 from __future__ import annotations
 
 import math
-import tomllib
 from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
+
+import tomllib
 
 from .params import (
     VEHICLES,
@@ -82,7 +83,8 @@ BRIDGE_KEYS = {"spans": "length", "mu": "mass_per_length", "E": "pressure",
                "EA": "force", "supported": None}
 LAB_KEYS = {"width": "length", "height": "length", "density": "density",
             "damping_ratio": "dimensionless", "mass": "mass"}
-_TATRA = {**{f"k{i}": "stiffness" for i in range(1, 6)}, **{f"b{i}": "damping" for i in range(1, 6)},
+_TATRA = {**{f"k{i}": "stiffness" for i in range(1, 6)},
+          **{f"b{i}": "damping" for i in range(1, 6)},
           "m1": "mass", "m2": "mass", "m3": "mass", "I_y1": "inertia", "I_y3": "inertia",
           "a": "length", "b": "length", "c": "length", "g": "acceleration"}
 VEHICLE_KEYS: dict[str, dict[str, str]] = {
@@ -137,7 +139,7 @@ class _Reader:
             x = float(num)
         except ValueError:
             raise self.fail(where, f"must be a number with a unit, e.g. '30 m' "
-                                   f"(got {value!r})")
+                                   f"(got {value!r})") from None
         unit = unit.strip()
         table = UNITS[dimension]
         if unit not in table:
@@ -160,9 +162,9 @@ def load_case(path: str | Path) -> Case:
     try:
         data = tomllib.loads(path.read_text())
     except FileNotFoundError:
-        raise CaseError(f"{path}: no such case file")
+        raise CaseError(f"{path}: no such case file") from None
     except tomllib.TOMLDecodeError as err:
-        raise CaseError(f"{path.name}: not valid TOML ({err})")
+        raise CaseError(f"{path.name}: not valid TOML ({err})") from None
     rd = _Reader(path)
     for sec in data:
         if sec not in SECTIONS:
@@ -181,7 +183,7 @@ def load_case(path: str | Path) -> Case:
     except CaseError:
         raise
     except ValueError as err:  # a value the dataclasses reject: name the file
-        raise CaseError(f"{path.name}: {err}")
+        raise CaseError(f"{path.name}: {err}") from None
     return Case(name=str(meta.get("name", path.stem)), description=str(meta.get("description", "")),
                 spec=spec, speeds=speeds, path=path)
 
@@ -293,7 +295,8 @@ def _run(rd: _Reader, d: dict[str, Any] | None, lab: Any) -> tuple[dict[str, Any
         raise rd.fail("[run] speed", "give speed or speed_kmh, not both")
     if "speed" in d:
         # 12 digits: "70 km/h" -> 70, not 70.00000000000001 after m/s and back
-        out["speed_kmh"] = float(f"{3.6 * rd.quantity('[run] speed', d.pop('speed'), 'speed'):.12g}")
+        v = 3.6 * rd.quantity("[run] speed", d.pop("speed"), "speed")
+        out["speed_kmh"] = float(f"{v:.12g}")
     elif "speed_kmh" in d:
         out["speed_kmh"] = rd.quantity("[run] speed_kmh", d.pop("speed_kmh"), None)
     elif lab is not None:
@@ -340,7 +343,7 @@ def _road(rd: _Reader, d: dict[str, Any], path: Path) -> Any:
         try:
             arr = np.loadtxt(f, delimiter=",", skiprows=1, ndmin=2)
         except OSError:
-            raise rd.fail("[road] file", f"cannot read {f}")
+            raise rd.fail("[road] file", f"cannot read {f}") from None
         return TabulatedRoad(x=tuple(arr[:, 0]), z=tuple(1e-3 * arr[:, 1]))
     if kind == "iso8608":
         rd.unknown("road", d, {"road_class", "seed", "n_min", "n_max", "n_waves", "start", "end"})

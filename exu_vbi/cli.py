@@ -32,7 +32,7 @@ def _float(name: str):  # noqa: ANN202
         try:
             return float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"must be a number (got {text!r})")
+            raise argparse.ArgumentTypeError(f"must be a number (got {text!r})") from None
     return conv
 
 
@@ -43,7 +43,7 @@ def _int(name: str):  # noqa: ANN202
         try:
             return int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})")
+            raise argparse.ArgumentTypeError(f"must be an integer (got {text!r})") from None
     return conv
 
 
@@ -183,7 +183,7 @@ def spec_from_args(args: argparse.Namespace) -> tuple[object, str | None]:
             else (base.initial_state if type(vehicle) is type(base.vehicle) else None)
         return dataclasses.replace(base, **changes), speeds
     except ValueError as err:
-        raise UsageError(_cli_names(str(err)))
+        raise UsageError(_cli_names(str(err))) from None
 
 def _add_sweep_parser(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
     sw = sub.add_parser("sweep", help="the §7.1 speed sweep: w_max,1,1, delta and its "
@@ -230,11 +230,11 @@ def apply_settings(bridge: object, vehicle: object, items: Sequence[str]) -> tup
             else:
                 value = float(text)
         except ValueError:
-            raise UsageError(f"--set {key}: must be a number (got {text!r})")
+            raise UsageError(f"--set {key}: must be a number (got {text!r})") from None
         try:
             groups[group] = dataclasses.replace(obj, **{name: value})  # type: ignore
         except ValueError as err:
-            raise UsageError(f"--set {key}: {err}")
+            raise UsageError(f"--set {key}: {err}") from None
     return groups["bridge"], groups["vehicle"]
 
 
@@ -252,7 +252,7 @@ def _check_writable(out: str) -> tuple[Path, bool]:
     except OSError as err:
         if created:
             _remove_empty(path)
-        raise UsageError(f"--out: cannot write to {out!r} ({err.strerror or err})")
+        raise UsageError(f"--out: cannot write to {out!r} ({err.strerror or err})") from None
     return path, created
 
 
@@ -272,7 +272,7 @@ def _run(args: argparse.Namespace) -> int:
         try:
             record = load_record(args.measured, sign=args.measured_sign)
         except ValueError as err:
-            raise UsageError(f"--measured: {err}")
+            raise UsageError(f"--measured: {err}") from None
     out, created = _check_writable(args.out)
     from .simulation import build, solve
 

@@ -17,8 +17,8 @@ bridge with -wf m u'' where u'' = w.q_b'' + 2 e wx.q_b' + e^2 wxx.q_b (+ e^2 r''
 coupling mass matrix m wf w^T and the convective terms.
 
 The coupling is linear in the coordinates with coefficients that depend on time only:
-M_c(t) q'' + K_c(t) q + D_c(t) q' = f_c(t). It lives in one Exudyn ``ObjectGenericODE2`` over the bridge
-and wheel-carrying vehicle nodes, in one of two ways:
+M_c(t) q'' + K_c(t) q + D_c(t) q' = f_c(t). It lives in one Exudyn ``ObjectGenericODE2``
+over the bridge and wheel-carrying vehicle nodes, in one of two ways:
 
 - ``ltv`` (implicit solvers): a pre-step function writes K_c, D_c, f_c at the *end* of the
   coming step, where generalized-alpha/Newmark evaluate the residual, so every Newton

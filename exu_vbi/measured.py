@@ -60,7 +60,7 @@ def load_record(path: str | Path, sign: float = 1.0) -> Record:
         with open(path, newline="") as fh:
             rows = list(csv.reader(fh))
     except OSError as err:
-        raise ValueError(f"measured record {str(path)!r}: cannot read ({err.strerror})")
+        raise ValueError(f"measured record {str(path)!r}: cannot read ({err.strerror})") from None
     data = []
     for i, row in enumerate(rows[1:], start=2):
         if not row or all(not c.strip() for c in row):
@@ -69,7 +69,7 @@ def load_record(path: str | Path, sign: float = 1.0) -> Record:
             t, v = float(row[0]), float(row[1])
         except (ValueError, IndexError):
             raise ValueError(f"measured record {path.name}, line {i}: needs two numbers, "
-                             f"time_s and deflection_mm (got {row!r})")
+                             f"time_s and deflection_mm (got {row!r})") from None
         if not (math.isfinite(t) and math.isfinite(v)):
             raise ValueError(f"measured record {path.name}, line {i}: values must be finite")
         data.append((t, v))

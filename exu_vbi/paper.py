@@ -64,7 +64,7 @@ class Comparison(NamedTuple):
 
     @property
     def diff(self) -> float:
-        """value - paper value (mm)."""
+        """Value - paper value (mm)."""
         return self.value - self.paper_value
 
     @property
@@ -74,7 +74,7 @@ class Comparison(NamedTuple):
 
     @property
     def dt(self) -> float:
-        """time - paper time (s)."""
+        """Time - paper time (s)."""
         return self.time - self.paper_time
 
 

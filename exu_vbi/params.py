@@ -102,7 +102,8 @@ class BridgeParams:
         try:
             spans = tuple(spans)
         except TypeError:
-            raise ValueError(f"spans must be a list of span lengths in m (got {self.spans!r})")
+            raise ValueError(f"spans must be a list of span lengths in m "
+                             f"(got {self.spans!r})") from None
         if len(spans) == 0:
             raise ValueError("spans must hold at least one span length in m (got none)")
         for i, s in enumerate(spans):
@@ -518,7 +519,7 @@ class VehicleState:
             try:
                 v = tuple(v)
             except TypeError:
-                raise ValueError(f"{nm} must be a list of numbers (got {v!r})")
+                raise ValueError(f"{nm} must be a list of numbers (got {v!r})") from None
             for i, x in enumerate(v):
                 check_number(f"{nm}[{i}]", x)
             object.__setattr__(self, nm, tuple(float(x) for x in v))
@@ -595,7 +596,7 @@ class SolverSettings:
     spectral_radius: float = 0.9  # -, generalized-alpha rho_inf (1: no numerical damping)
     rtol: float = 1e-7  # -, dopri5 relative tolerance
     atol: float = 1e-10  # m, dopri5 absolute tolerance
-    newton_rtol: float = 1e-8  # -, Newton relative tolerance (implicit); 1e-8 is converged to 1e-9 mm
+    newton_rtol: float = 1e-8  # -, Newton relative tolerance (implicit); converged to 1e-9 mm
 
     def __post_init__(self) -> None:
         m = SOLVER_ALIASES.get(self.method, self.method) if isinstance(self.method, str) \

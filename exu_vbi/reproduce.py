@@ -468,9 +468,9 @@ def reproduce_paper(out: Path, quick: bool = False, workers: int | None = None,
 
 def _write_report(out: Path, rows: list[Row], timings: list[tuple[str, float]], total: float,
                   quick: bool) -> None:
-    from . import __version__
-
     import exudyn
+
+    from . import __version__
 
     lines = [f"# exu_vbi reproduction of {paper.CITATION}", "",
              f"exu_vbi {__version__}, Exudyn {exudyn.__version__}; "

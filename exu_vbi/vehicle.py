@@ -84,7 +84,6 @@ def build_moving_mass(p: MovingMass) -> VehicleHandle:
 def build_sprung(mbs: Any, p: SprungMass | QuarterCar, *, x0: float, speed: float,
                  state: VehicleState, static: bool) -> VehicleHandle:
     """A one- or two-DOF quarter car of ``ObjectMassPoint2D`` and a spring-damper."""
-    import exudyn as exu
     from exudyn.itemInterface import (
         LoadMassProportional,
         MarkerBodyMass,
@@ -248,7 +247,8 @@ def build_tatra(mbs: Any, p: Tatra815, *, x0: float, speed: float, state: Vehicl
 
     handle = VehicleHandle(params=p, coupling_nodes=[nF, nR],
                            coupling_names=["front_axle", "bogie"], n_coords=5,
-                           wheels=tatra_wheels(p), nodes={"body": nB, "front_axle": nF, "bogie": nR},
+                           wheels=tatra_wheels(p),
+                           nodes={"body": nB, "front_axle": nF, "bogie": nR},
                            force_names=("F6_kN", "F7_kN", "F8_kN"), series=tatra_series)
     if static:
         nG = mbs.AddNode(exu.itemInterface.NodePointGround())

@@ -81,7 +81,7 @@ def fryba_checks(alphas: tuple[float, ...] = ALPHAS) -> list[Check]:
 
 
 def fryba_free_phase() -> Check:
-    """alpha = 1.5: the largest deflection comes after the force has left (1.1671)."""
+    """Alpha = 1.5: the largest deflection comes after the force has left (1.1671)."""
     res, crossing, ws = fryba_run(1.5, extra_time=0.6)
     _, w = peak(res.time, res["mid1_mm"], "min", window=(crossing, res.time[-1]))
     return Check("Fryba free phase alpha=1.5", -1e-3 * w / ws, 1.1671, 0.01,
