@@ -56,3 +56,18 @@ def test_largest_static_deflection_matches_verification():
     w_lin, _ = largest_static_deflection(
         vbi.RunSpec(model=vbi.ClassicalModel(load_distribution="linear")))
     assert w_lin * 1e3 == pytest.approx(1.0109, abs=5e-5)
+
+
+def test_three_span_classical_model_matches_the_fem_statics():
+    """Issue 5: the n-span classical model against the FEM beam, a load at each mid-span."""
+    bridge = vbi.BridgeParams(spans=(20.0, 35.0, 25.0))
+    mids = np.array(bridge.midspans)
+    force = vbi.MovingForce(P=100e3)
+    classical = static_response(vbi.RunSpec(bridge=bridge, vehicle=force, model="2dof"), mids)
+    fem = static_response(vbi.RunSpec(bridge=bridge, vehicle=force, model="fem"), mids)
+    scale = np.abs(fem.deflection).max()
+    # K is the inverse of the beam's mid-span flexibility, so at the mid-spans the two agree
+    # exactly; the issue's 1 % (of the largest deflection) is far from binding
+    assert np.abs(classical.deflection - fem.deflection).max() < 0.01 * scale
+    assert np.abs(classical.deflection - fem.deflection).max() < 1e-9 * scale
+    assert classical.deflection.shape == (3, 3)
