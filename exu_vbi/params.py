@@ -324,8 +324,35 @@ def tatra_815() -> Tatra815:
     return Tatra815()
 
 
+class _OneWheel:
+    """The geometry shared by the single-contact load models: one wheel at the reference point.
+
+    Subclasses define ``total_weight`` (N); the wheel carries all of it.
+    """
+
+    @property
+    def total_weight(self) -> float:
+        """Weight on the wheel, N."""
+        raise NotImplementedError
+
+    @property
+    def axle_offsets(self) -> tuple[float, ...]:
+        """One wheel at the reference point."""
+        return (0.0,)
+
+    @property
+    def static_wheel_loads(self) -> tuple[float, ...]:
+        """The whole weight on the one wheel, N."""
+        return (self.total_weight,)
+
+    @property
+    def gc_offset(self) -> float:
+        """The mass (or force) is above the wheel."""
+        return 0.0
+
+
 @dataclass(frozen=True, kw_only=True)
-class MovingForce:
+class MovingForce(_OneWheel):
     """A constant vertical force P moving over the bridge (Fryba's classic load, no DOFs).
 
     It goes through the same moving-contact machinery as the lorry: one wheel with the static
@@ -341,28 +368,13 @@ class MovingForce:
     n_dof = 0
 
     @property
-    def axle_offsets(self) -> tuple[float, ...]:
-        """One 'axle' at the reference point."""
-        return (0.0,)
-
-    @property
-    def static_wheel_loads(self) -> tuple[float, ...]:
-        """The force P, N."""
-        return (self.P,)
-
-    @property
-    def gc_offset(self) -> float:
-        """The load acts at the reference point."""
-        return 0.0
-
-    @property
     def total_weight(self) -> float:
         """The force P, N."""
         return self.P
 
 
 @dataclass(frozen=True, kw_only=True)
-class MovingMass:
+class MovingMass(_OneWheel):
     """An unsprung mass m that moves on the bridge surface without losing contact.
 
     Its inertia is included: it follows the deflection u(x(t), t) under it, so it loads the
@@ -381,28 +393,13 @@ class MovingMass:
     n_dof = 0
 
     @property
-    def axle_offsets(self) -> tuple[float, ...]:
-        """One contact point at the reference point."""
-        return (0.0,)
-
-    @property
-    def static_wheel_loads(self) -> tuple[float, ...]:
-        """Its weight, N."""
-        return (self.m * self.g,)
-
-    @property
-    def gc_offset(self) -> float:
-        """The mass is at the reference point."""
-        return 0.0
-
-    @property
     def total_weight(self) -> float:
         """Its weight, N."""
         return self.m * self.g
 
 
 @dataclass(frozen=True, kw_only=True)
-class SprungMass:
+class SprungMass(_OneWheel):
     """A mass on a spring-damper (one-DOF quarter car), as in the VBI-2D verification case."""
 
     m: float = 5_750.0  # kg
@@ -420,21 +417,6 @@ class SprungMass:
     n_dof = 1
 
     @property
-    def axle_offsets(self) -> tuple[float, ...]:
-        """One wheel at the reference point."""
-        return (0.0,)
-
-    @property
-    def static_wheel_loads(self) -> tuple[float, ...]:
-        """Its weight, N."""
-        return (self.m * self.g,)
-
-    @property
-    def gc_offset(self) -> float:
-        """The mass is above the wheel."""
-        return 0.0
-
-    @property
     def total_weight(self) -> float:
         """Its weight, N."""
         return self.m * self.g
@@ -446,7 +428,7 @@ class SprungMass:
 
 
 @dataclass(frozen=True, kw_only=True)
-class QuarterCar:
+class QuarterCar(_OneWheel):
     """A two-DOF quarter car: sprung mass on the suspension, unsprung mass on the tyre."""
 
     m_s: float = 4_000.0  # kg, sprung (body) mass
@@ -468,21 +450,6 @@ class QuarterCar:
 
     name = "quarter_car"
     n_dof = 2
-
-    @property
-    def axle_offsets(self) -> tuple[float, ...]:
-        """One wheel at the reference point."""
-        return (0.0,)
-
-    @property
-    def static_wheel_loads(self) -> tuple[float, ...]:
-        """Total weight on the tyre, N."""
-        return ((self.m_s + self.m_u) * self.g,)
-
-    @property
-    def gc_offset(self) -> float:
-        """Body above the wheel."""
-        return 0.0
 
     @property
     def total_weight(self) -> float:

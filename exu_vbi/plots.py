@@ -53,18 +53,10 @@ def plot_history(results: SimulationResult | Sequence[tuple[str, SimulationResul
 def plot_curve(x: np.ndarray, ys: Sequence[tuple[str, np.ndarray]], *, xlabel: str,
                ylabel: str, ax: Any = None, title: str | None = None,
                styles: Sequence[str] | None = None) -> Any:
-    """Several labelled curves y(x) on one axes (sweeps, envelopes)."""
-    ax = _axes(ax)
-    for k, (label, y) in enumerate(ys):
-        style = styles[k] if styles else "-"
-        ax.plot(x, y, style, lw=1.2, ms=3, label=label)
-    ax.set_xlabel(xlabel)
-    ax.set_ylabel(ylabel)
-    ax.grid(True, alpha=0.3)
-    if title:
-        ax.set_title(title, fontsize=10)
-    ax.legend(fontsize=8, loc="best")
-    return ax
+    """Several labelled curves y(x) over one x (see :func:`plot_series` for several x)."""
+    return plot_series([(label, x, y, styles[k] if styles else "-")
+                        for k, (label, y) in enumerate(ys)], xlabel=xlabel, ylabel=ylabel,
+                       ax=ax, title=title)
 
 
 def save(ax: Any, path: str) -> None:
