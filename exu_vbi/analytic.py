@@ -47,4 +47,4 @@ def fryba_series(alpha: float, xi: np.ndarray, tau: np.ndarray, n_terms: int = 6
 def fryba_daf(alpha: float, n_terms: int = 60, samples: int = 20001) -> float:
     """Largest mid-span w / w_static while the force is on the beam (VERIFICATION.md table)."""
     tau = np.linspace(0.0, 1.0, samples)
-    return float(np.max(fryba_series(alpha, 0.5, tau, n_terms)))
+    return float(np.max(fryba_series(alpha, np.array(0.5), tau, n_terms)))

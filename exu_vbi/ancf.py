@@ -66,11 +66,12 @@ def build_ancf(mbs: Any, bridge: BridgeParams, model: FemModel) -> Any:
             M[np.ix_(idx, idx)] += Me
     if bridge.omega_b > 0.0:
         D = 2.0 * bridge.omega_b * M
-        r, c = np.nonzero(D)
+        rows, cols = np.nonzero(D)
         mats = [exu.MatrixContainer() for _ in range(3)]
         mats[0].SetWithSparseMatrix(np.zeros((0, 3)), nc, nc)
         mats[1].SetWithSparseMatrix(np.zeros((0, 3)), nc, nc)
-        mats[2].SetWithSparseMatrix(np.column_stack([r, c, D[r, c]]).astype(float), nc, nc)
+        triplets = np.column_stack([rows, cols, D[rows, cols]]).astype(float)
+        mats[2].SetWithSparseMatrix(triplets, nc, nc)
         mbs.AddObject(ObjectGenericODE2(name="bridge_damping", nodeNumbers=nodes,
                                         massMatrix=mats[0], stiffnessMatrix=mats[1],
                                         dampingMatrix=mats[2]))

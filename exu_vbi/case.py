@@ -196,8 +196,8 @@ def _bridge(rd: _Reader, d: dict[str, Any] | None) -> tuple[BridgeParams, Any]:
     lab = None
     if preset == "lab":
         rd.unknown("bridge", d, set(BRIDGE_KEYS) | set(LAB_KEYS))
-        lab_kw = {k: rd.quantity(f"[bridge] {k}", d.pop(k), dim) for k, dim in LAB_KEYS.items()
-                  if k in d}
+        lab_kw: dict[str, Any] = {k: rd.quantity(f"[bridge] {k}", d.pop(k), dim)
+                                  for k, dim in LAB_KEYS.items() if k in d}
         if "spans" in d:
             lab_kw["spans"] = tuple(rd.quantity(f"[bridge] spans[{i}]", v, "length")
                                     for i, v in enumerate(_list(rd, "spans", d.pop("spans"))))
@@ -319,8 +319,9 @@ def _run(rd: _Reader, d: dict[str, Any] | None, lab: Any) -> tuple[dict[str, Any
 
 def _solver(rd: _Reader, d: dict[str, Any]) -> SolverSettings:
     rd.unknown("solver", d, set(SOLVER_KEYS))
-    kw = {k: (v if SOLVER_KEYS[k] is None else rd.quantity(f"[solver] {k}", v, SOLVER_KEYS[k]))
-          for k, v in d.items()}
+    kw: dict[str, Any] = {k: (v if SOLVER_KEYS[k] is None
+                              else rd.quantity(f"[solver] {k}", v, SOLVER_KEYS[k]))
+                          for k, v in d.items()}
     return SolverSettings(**kw)
 
 
@@ -347,9 +348,11 @@ def _road(rd: _Reader, d: dict[str, Any], path: Path) -> Any:
         return TabulatedRoad(x=tuple(arr[:, 0]), z=tuple(1e-3 * arr[:, 1]))
     if kind == "iso8608":
         rd.unknown("road", d, {"road_class", "seed", "n_min", "n_max", "n_waves", "start", "end"})
-        kw = {k: (v if k in ("road_class", "seed", "n_waves")
-                  else rd.quantity(f"[road] {k}", v, "length" if k in ("start", "end")
-                                   else "dimensionless")) for k, v in d.items()}
+        kw: dict[str, Any] = {k: (v if k in ("road_class", "seed", "n_waves")
+                                  else rd.quantity(f"[road] {k}", v,
+                                                   "length" if k in ("start", "end")
+                                                   else "dimensionless"))
+                              for k, v in d.items()}
         return ISO8608Road(**kw)
     raise rd.fail("[road] type", "must be smooth, harmonic, tabulated or iso8608 "
                                  f"(got {kind!r})")

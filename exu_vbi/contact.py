@@ -300,8 +300,7 @@ class _Writer:
         self.nc = nc
         self.mc = [exu.MatrixContainer() for _ in range(3)] if sparse else []
 
-    def __call__(self, K: np.ndarray, D: np.ndarray, f: np.ndarray,
-                 M: np.ndarray | None = None) -> None:
+    def __call__(self, K: Any, D: Any, f: np.ndarray, M: Any = None) -> None:
         set_, oC = self.set, self.oC
         if self.sparse:
             nc = self.nc

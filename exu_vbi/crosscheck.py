@@ -108,7 +108,7 @@ def solve_classical_scipy(*, bridge: BridgeParams, vehicle: Tatra815, state: Veh
         F = [0.0, 0.0]
         for jj, wf, Fint in ((j3, w3, -G6 + t3), (j4, w4, -G7 + t4), (j5, w5, -G7 + t5)):
             if jj >= 0:
-                F[jj] += wf * Fint
+                F[int(jj)] += wf * Fint
         v1dd = (F[0] - cb * v1d - k11 * v1 - k12 * v2) / mb
         v2dd = (F[1] - cb * v2d - k12 * v1 - k11 * v2) / mb
         return np.array([r1d, r2d, r3d, r4d, r5d, v1d, v2d,

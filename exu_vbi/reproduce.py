@@ -13,12 +13,22 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 from . import paper
 from .analysis import largest_static_deflection, natural_frequencies
-from .params import ClassicalModel, FemModel, lab_beam, paper_bridge, tatra_815
+from .params import (
+    ClassicalModel,
+    FemModel,
+    LoadDistribution,
+    bridge_model_from_name,
+    lab_beam,
+    paper_bridge,
+    tatra_815,
+)
+from .results import SimulationResult
 from .simulation import simulate
 from .spec import RunSpec
 
@@ -53,7 +63,7 @@ def _say(log: Callable[[str], None] | None, msg: str) -> None:
 # ---------------------------------------------------------------------------------------
 # Table 1 and Figs. 8-12
 # ---------------------------------------------------------------------------------------
-def table1_classical(out: Path, load_distribution: str = "sine",
+def table1_classical(out: Path, load_distribution: LoadDistribution = "sine",
                      log: Callable[[str], None] | None = print) -> list[Row]:
     """Table 1's classical column and Figs. 8-12 (2-DOF model, 70 km/h)."""
     from .plots import FIGURE_POINTS, plot_history, save
@@ -124,10 +134,10 @@ def table1_fem_table2(out: Path, elements_per_span: int = 20, ancf: bool = False
     lines = ["quantity,diff_mm,diff_percent_fem,dt_s,dt_percent_fem,paper_diff_mm,"
              "paper_diff_percent_fem,paper_dt_s,paper_dt_percent_fem"]
     for e in fem.extremes():
-        c = c_ext[e.quantity]
+        ce = c_ext[e.quantity]
         # the paper's Table 2 differences are of magnitudes: its "-v1" row is
         # |w1| - |v1| = 1.123450 - 1.144642 = -0.021192 mm
-        d, dt = abs(e.value) - abs(c.value), e.time - c.time
+        d, dt = abs(e.value) - abs(ce.value), e.time - ce.time
         dp, dtp = 100 * d / abs(e.value), 100 * dt / e.time
         p = paper.TABLE2[e.quantity]
         _say(log, f"  {e.quantity:<16}{d:>+11.6f} mm {dp:>+8.3f} %   paper {p[0]:>+10.6f} mm "
@@ -231,15 +241,15 @@ def speed_sweeps(out: Path, quick: bool = False, workers: int | None = None,
     for name in ("2dof", "fem"):
         speeds = QUICK_SPEEDS if quick else paper.SWEEP_SPEEDS[name]
         folder = out / (f"quick_{name}" if quick else f"sweep_{name}")
-        r = sweep(RunSpec(model=name), speeds, out=folder, resume=True, workers=workers,
-                  progress=progress)
-        if r.errors:
+        res = sweep(RunSpec(model=bridge_model_from_name(name)), speeds, out=folder,
+                    resume=True, workers=workers, progress=progress)
+        if res.errors:
             raise RuntimeError(f"{name} sweep: " + "; ".join(
-                f"{s:g} km/h: {m}" for s, m in r.errors.items()))
-        sweeps[name] = r
-        _say(log, f"{name}: {len(r.rows)} speeds, {len(r.computed)} computed in "
-                  f"{r.seconds:.1f} s; w_s = {1e3 * r.w_static:.4f} mm, T(1) = "
-                  f"{r.first_period:.5f} s ({1 / r.first_period:.4f} Hz)")
+                f"{s:g} km/h: {m}" for s, m in res.errors.items()))
+        sweeps[name] = res
+        _say(log, f"{name}: {len(res.rows)} speeds, {len(res.computed)} computed in "
+                  f"{res.seconds:.1f} s; w_s = {1e3 * res.w_static:.4f} mm, T(1) = "
+                  f"{res.first_period:.5f} s ({1 / res.first_period:.4f} Hz)")
     cl, fem = sweeps["2dof"], sweeps["fem"]
     s6, d6 = fig6_difference(cl, fem)
     fem_by = {r["speed_kmh"]: r for r in fem.rows}
@@ -340,8 +350,9 @@ def lab_fig16(out: Path, measured: str | None = None, measured_sign: float = 1.0
     out.mkdir(parents=True, exist_ok=True)
     lab = lab_beam()
     bridge, load = lab.bridge(), lab.load()
-    runs, summary = {}, {}
-    for name, model in (("fem", FemModel()), ("2dof", "2dof")):
+    runs: dict[str, SimulationResult] = {}
+    summary: dict[str, dict[str, Any]] = {}
+    for name, model in (("fem", FemModel()), ("2dof", ClassicalModel())):
         res = simulate(bridge, load, lab.speed_kmh, model=model)
         res.save(out / f"run_{name}")
         spec = RunSpec(bridge=bridge, vehicle=load, model=model, speed_kmh=lab.speed_kmh)
