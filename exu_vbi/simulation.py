@@ -50,11 +50,14 @@ class Model:
     build_time: float
 
 
-def build(spec: RunSpec, *, static: bool = False, position: float | None = None) -> Model:
+def build(spec: RunSpec, *, static: bool = False, position: float | None = None,
+          graphics: bool = False) -> Model:
     """Assemble the Exudyn system of ``spec``.
 
     ``static=True`` builds the vehicle at rest with its front axle at ``position`` (m) and
     its horizontal coordinates held, for :func:`exu_vbi.analysis.static_response`.
+    ``graphics=True`` adds the drawing of :mod:`exu_vbi.graphics` (bridge deck and lorry,
+    deflections scaled) for the viewer and animations; it adds no coordinates.
     """
     import exudyn as exu
 
@@ -71,6 +74,10 @@ def build(spec: RunSpec, *, static: bool = False, position: float | None = None)
     mode = "static" if static else ("force" if method in EXPLICIT else "ltv")
     coupling = attach_contact(mbs, contact, bridge.nodes + vehicle.coupling_nodes, mode=mode,
                               step=spec.solver.step)
+    if graphics:
+        from .graphics import attach_graphics
+
+        attach_graphics(mbs, bridge, vehicle, contact)
     mbs.Assemble()
     t_end = spec.end_time
     return Model(spec=spec, SC=SC, mbs=mbs, bridge=bridge, vehicle=vehicle, contact=contact,

@@ -1,0 +1,370 @@
+"""How a model is drawn in Exudyn: the deflected bridge deck and the lorry, deflections scaled.
+
+The bridge and vehicle items carry no graphics of their own (the Hermite bridge is a generic
+ODE2 object, the deflections are millimetres). One ``ObjectGround`` with a graphics user
+function draws the whole scene from the *visualization state* of the system, which is what
+Exudyn's SolutionViewer and renderer set from a solution file:
+
+- the bridge deck as a strip whose top is the road surface y = s (w(x) + r(x)), with w from
+  the bridge coordinates through the model's own deflection weights
+  (``bridge.shape.weights``: the sine of each span for the 2-DOF model, Hermite shape
+  functions for the FEM beams), r the road profile and s the deflection scale; the
+  undeflected deck top as a grey line; supports as piers;
+- the Tatra 815 as its body (cab, frame, cargo box; bounce and pitch), the front axle and
+  the rear tandem bogie (bounce and pitch) with their wheels, and the suspensions as lines;
+  a moving force as an arrow.
+
+Horizontal positions are true; vertical displacements are exaggerated (vertically only, so
+the lorry shears rather than rotates): the road surface s times (default 500), and the
+lorry's motion *relative to the road under it* s_v times (default 50: the paper's §5 start
+has the body 21 mm below equilibrium, a scale that shows the bridge's millimetre would
+throw the lorry metres). A point of the lorry displaced by u over road height r is drawn
+at s r + s_v (u - r), so the wheels stay on the drawn road (their tyre compression is drawn
+s_v times). The ANCF bridge is in addition drawn by Exudyn itself (its cable elements), with
+Exudyn's ``bodies.deformationScaleFactor`` set to s, so it lies on the road line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .bridge import BridgeHandle
+from .contact import MovingContact
+from .params import Tatra815
+from .vehicle import AXLE_HEIGHT, BODY_HEIGHT, VehicleHandle
+
+DEFAULT_SCALE = 500.0  # -, bridge deflection scale: 1 mm is drawn as 0.5 m
+DEFAULT_VEHICLE_SCALE = 50.0  # -, lorry motion relative to the road (the §5 start: 21 mm)
+DEFAULT_SIZE = (1280, 256)  # pixels, image width and height: the whole crossing at 5:1
+SCENE_KEY = "exu_vbi.scene"  # where build(..., graphics=True) keeps the Scene in mbs.variables
+
+DECK_DEPTH = 1.0  # m, drawn depth of the deck (drawing only)
+PIER_HEIGHT = 2.5  # m, drawn pier height below the deck (drawing only)
+WHEEL_RADIUS = AXLE_HEIGHT  # m, the axles sit one wheel radius above the road
+N_DECK_POINTS = 301  # points along the deck line (0.2 m apart on the paper's bridge)
+
+Color = tuple[float, float, float, float]
+DECK: Color = (0.55, 0.58, 0.66, 1.0)
+ROAD: Color = (0.15, 0.15, 0.2, 1.0)
+REFERENCE: Color = (0.6, 0.6, 0.6, 1.0)
+PIER: Color = (0.45, 0.45, 0.48, 1.0)
+GROUND: Color = (0.35, 0.3, 0.25, 1.0)
+CAB: Color = (0.85, 0.2, 0.15, 1.0)
+BOX: Color = (0.2, 0.45, 0.25, 1.0)
+FRAME: Color = (0.15, 0.15, 0.15, 1.0)
+TYRE: Color = (0.1, 0.1, 0.1, 1.0)
+HUB: Color = (0.75, 0.75, 0.75, 1.0)
+SPRING: Color = (0.1, 0.3, 0.9, 1.0)
+FORCE: Color = (0.85, 0.1, 0.1, 1.0)
+TEXT: Color = (0.0, 0.0, 0.0, 1.0)
+
+
+@dataclass
+class Scene:
+    """What the graphics user function draws; ``scale`` may be changed between frames.
+
+    Attributes
+    ----------
+    mbs : the Exudyn MainSystem drawn
+    bridge, vehicle, contact : the model's handles (positions, shapes, parameters)
+    scale : bridge deflection scale s, dimensionless: the road surface (bridge deflection plus
+        road profile) is drawn s times its true height
+    vehicle_scale : scale s_v of the vehicle's vertical motion relative to the road under
+        it; a point of the lorry displaced by u over road height r is drawn at
+        s r + s_v (u - r) (with s_v = s, everything is simply exaggerated s times)
+    label : whether to draw the time and scale label
+    """
+
+    mbs: Any = field(repr=False)
+    bridge: BridgeHandle
+    vehicle: VehicleHandle
+    contact: MovingContact
+    scale: float = DEFAULT_SCALE
+    vehicle_scale: float = DEFAULT_VEHICLE_SCALE
+    label: bool = True
+    _x: np.ndarray = field(init=False, repr=False)
+    _on: np.ndarray = field(init=False, repr=False)
+    _W: np.ndarray = field(init=False, repr=False)
+    _index: dict[str, np.ndarray] | None = field(init=False, default=None, repr=False)
+    _reference: dict[str, np.ndarray] = field(init=False, default_factory=dict, repr=False)
+
+    def __post_init__(self) -> None:
+        L = self.bridge.params.length
+        x0, x1, _, _ = self.bounds()
+        xb = np.linspace(0.0, L, N_DECK_POINTS)
+        self._x = np.concatenate([np.linspace(x0, 0.0, 20)[:-1], xb, np.linspace(L, x1, 20)[1:]])
+        self._on = (self._x >= 0.0) & (self._x <= L)
+        idx, w, _, _ = self.bridge.shape.weights(xb)
+        # dense (points, bridge coordinates) deflection matrix: w(x) = W @ q_b
+        W = np.zeros((len(xb), self.bridge.n_coords))
+        np.add.at(W, (np.repeat(np.arange(len(xb)), idx.shape[-1]), idx.ravel()), w.ravel())
+        self._W = W
+
+    # -- geometry -------------------------------------------------------------------------
+    def bounds(self) -> tuple[float, float, float, float]:
+        """(x_min, x_max, y_min, y_max) in m of what is drawn over a whole crossing."""
+        offsets = np.asarray(self.vehicle.params.axle_offsets)
+        L = self.bridge.params.length
+        back = float(offsets.max()) + 3.0  # rear overhang of the lorry, margin
+        return (-back, L + back, -DECK_DEPTH - PIER_HEIGHT, BODY_HEIGHT + 3.5)
+
+    def road(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Points x (N,) over the scene and the true road surface w + r (N,) in m there
+        (bridge deflection w, zero off the bridge, plus the road profile r)."""
+        qb = q[self._indices()["bridge"]]
+        w = np.zeros_like(self._x)
+        w[self._on] = self._W @ qb
+        return self._x, w + self.contact.road.elevation(self._x)
+
+    def _indices(self) -> dict[str, np.ndarray]:
+        """System ODE2 indices of the bridge coordinates and of each vehicle node (lazily:
+        Exudyn numbers the coordinates in Assemble, after the scene is attached)."""
+        if self._index is None:
+            mbs = self.mbs
+            ind: dict[str, np.ndarray] = {}
+            ind["bridge"] = np.concatenate([_node_indices(mbs, n) for n in self.bridge.nodes])
+            for name, n in self.vehicle.nodes.items():
+                ind[name] = _node_indices(mbs, n)
+                self._reference[name] = np.asarray(
+                    mbs.GetNodeParameter(n, "referenceCoordinates"), dtype=float)
+            self._index = ind
+        return self._index
+
+    # -- drawing --------------------------------------------------------------------------
+    def draw(self, q: np.ndarray, t: float) -> list[dict[str, Any]]:
+        """Exudyn graphics data of the scene for system coordinates q (ODE2) at time t (s)."""
+        import exudyn.graphics as gr
+
+        s = self.scale
+        c = _Canvas()
+        x, r = self.road(q)
+        top = s * r
+        on = self._on
+        c.strip(x[on], top[on], top[on] - DECK_DEPTH, DECK, z=-0.4)
+        L = self.bridge.params.length
+        x0, x1, y0, y1 = self.bounds()
+        yg = -DECK_DEPTH - PIER_HEIGHT
+        for xa, xb in ((x0, 0.0), (L, x1)):  # approach and run-off embankments
+            c.polygon([(xa, yg), (xb, yg), (xb, -0.1), (xa, -0.1)], GROUND, z=-0.5)
+        for xs in self.bridge.params.support_positions:
+            if 0.0 < xs < L:  # inner supports: piers (the ends rest on the embankments)
+                yb = -DECK_DEPTH
+                c.polygon([(xs - 0.8, yg), (xs + 0.8, yg), (xs + 0.5, yb), (xs - 0.5, yb)],
+                          PIER, z=-0.5)
+        lines = [gr.Lines([[0.0, 0.0, 0.1], [L, 0.0, 0.1]], color=list(REFERENCE)),
+                 gr.Lines(np.column_stack([x, top, np.full_like(x, 0.2)]).tolist(),
+                          color=list(ROAD))]
+        if isinstance(self.vehicle.params, Tatra815):
+            lines += self._draw_tatra(c, q, lambda xp: np.interp(xp, x, r))
+        else:
+            lines += self._draw_forces(t)
+        out = [c.data()] + lines
+        if self.label:
+            text = f"t = {t:.3f} s    bridge deflection x {s:g}"
+            if isinstance(self.vehicle.params, Tatra815):
+                text += f", lorry relative to the road x {self.vehicle_scale:g}"
+            out.append(gr.Text([x0 + 0.5, y1 - 0.5, 1.0], text, color=list(TEXT)))
+        return out
+
+    def _draw_forces(self, t: float) -> list[dict[str, Any]]:
+        import exudyn.graphics as gr
+
+        out = []
+        for xw in self.contact.positions(np.array([t]))[0]:
+            out.append(gr.Arrow([float(xw), 3.0, 0.5], [0.0, -2.6, 0.0], 0.12,
+                                color=list(FORCE)))
+        return out
+
+    def _draw_tatra(self, c: _Canvas, q: np.ndarray, road: Any) -> list[dict[str, Any]]:
+        import exudyn.graphics as gr
+
+        p: Tatra815 = self.vehicle.params  # type: ignore[assignment]
+        ind, ref = self._indices(), self._reference
+        body = q[ind["body"]]
+        front = q[ind["front_axle"]]
+        bogie = q[ind["bogie"]]
+        xg = ref["body"][0] + body[0]  # the horizontal motion is drawn true
+        xf = ref["front_axle"][0] + front[0]
+        xc = ref["bogie"][0] + bogie[0]
+
+        def lift(xr: np.ndarray, yr: np.ndarray, u: np.ndarray) -> np.ndarray:
+            """Drawn points of reference (xr, yr) displaced up by u (m): the road under
+            them with the bridge scale, the motion relative to the road with the
+            vehicle scale."""
+            r = road(xr)
+            return np.column_stack([xr, yr + self.scale * r + self.vehicle_scale * (u - r)])
+
+        def on_body(pts: list[tuple[float, float]]) -> list[tuple[float, float]]:
+            xi, eta = np.asarray(pts, dtype=float).T  # from the centre of gravity
+            xy = lift(xg + xi, BODY_HEIGHT + eta, body[1] + xi * body[2])
+            return [tuple(v) for v in xy]
+
+        def on_bogie(xi: np.ndarray, eta: np.ndarray) -> np.ndarray:
+            return lift(xc + xi, AXLE_HEIGHT + eta, bogie[1] + xi * bogie[2])
+
+        a, b = p.a, p.b
+        rear = -b - p.c
+        h0 = AXLE_HEIGHT - BODY_HEIGHT  # axle level relative to the centre of gravity
+        c.polygon(on_body([(rear - 1.3, h0 + 0.35), (a + 1.4, h0 + 0.35), (a + 1.4, h0 + 0.6),
+                           (rear - 1.3, h0 + 0.6)]), FRAME, z=0.2)
+        c.polygon(on_body([(a - 0.9, h0 + 0.6), (a + 1.4, h0 + 0.6), (a + 1.4, h0 + 2.0),
+                           (a + 1.1, h0 + 2.55), (a - 0.9, h0 + 2.55)]), CAB, z=0.3)
+        c.polygon(on_body([(rear - 1.3, h0 + 0.7), (a - 1.1, h0 + 0.7), (a - 1.1, h0 + 2.4),
+                           (rear - 1.3, h0 + 2.4)]), BOX, z=0.3)
+        xi = np.array([-p.c, p.c, p.c, -p.c])
+        c.polygon([tuple(v) for v in on_bogie(xi, np.array([-0.1, -0.1, 0.1, 0.1]))], FRAME,
+                  z=0.5)
+        axles = np.concatenate([lift(np.array([xf]), np.array([AXLE_HEIGHT]), front[1:2]),
+                                on_bogie(np.array([p.c, -p.c]), np.zeros(2))])
+        for ax in axles:
+            c.circle(ax, WHEEL_RADIUS, TYRE, z=0.6)
+            c.circle(ax, 0.28, HUB, z=0.7)
+        # suspensions: from the front axle and the bogie centre up to the body's frame
+        lines = []
+        tops = on_body([(a, h0 + 0.35), (-b, h0 + 0.35)])
+        bases = [axles[0], on_bogie(np.zeros(1), np.zeros(1))[0]]
+        for base, top in zip(bases, tops):
+            lines.append(gr.Lines(_zigzag(base, np.asarray(top)), color=list(SPRING)))
+        return lines
+
+
+def attach_graphics(mbs: Any, bridge: BridgeHandle, vehicle: VehicleHandle,
+                    contact: MovingContact, *, scale: float = DEFAULT_SCALE) -> Scene:
+    """Add the scene's drawing to ``mbs`` (call before ``mbs.Assemble()``).
+
+    Adds one ``ObjectGround`` (no coordinates: solution files of runs built without graphics
+    fit) whose graphics user function draws the scene from the visualization state, and
+    keeps the :class:`Scene` in ``mbs.variables``.
+    """
+    import exudyn as exu
+    from exudyn.itemInterface import ObjectGround, VObjectGround
+
+    scene = Scene(mbs=mbs, bridge=bridge, vehicle=vehicle, contact=contact, scale=scale)
+    vis = exu.ConfigurationType.Visualization
+
+    def draw(mbs: Any, item: int) -> list[dict[str, Any]]:
+        q = np.asarray(mbs.systemData.GetODE2Coordinates(vis))
+        return scene.draw(q, float(mbs.systemData.GetTime(vis)))
+
+    mbs.AddObject(ObjectGround(name="exu_vbi_scene",
+                               visualization=VObjectGround(graphicsDataUserFunction=draw)))
+    mbs.variables[SCENE_KEY] = scene
+    return scene
+
+
+def scene_of(mbs: Any) -> Scene:
+    """The :class:`Scene` attached to ``mbs`` by :func:`attach_graphics`."""
+    scene = mbs.variables.get(SCENE_KEY)
+    if scene is None:
+        raise ValueError("the model has no graphics: build it with build(spec, graphics=True)")
+    return scene  # type: ignore[no-any-return]
+
+
+def configure_visualization(SC: Any, scene: Scene, *, size: tuple[int, int] = DEFAULT_SIZE,
+                            time_text: bool = True) -> None:
+    """Exudyn visualization settings for the scene: only the scene drawn, the given
+    render window size in pixels, and the ANCF cable drawn with the same scale."""
+    vs = SC.visualizationSettings
+    vs.view0.window.renderWindowSize = [int(size[0]), int(size[1])]
+    vs.view0.window.showComputationInfo = False
+    vs.view0.scene.drawCoordinateSystem = 0
+    vs.general.showSolverInformation = False
+    vs.general.showSolutionInformation = False
+    vs.general.showSolverTime = time_text
+    vs.general.showHelpOnStartup = 0
+    vs.general.autoFitScene = False  # the view is set from the scene's bounds
+    vs.general.circleTiling = 24
+    vs.openGL.lineWidth = 2  # the road line over the deck
+    for group in (vs.nodes, vs.connectors, vs.markers, vs.loads, vs.sensors):
+        group.show = False
+    vs.bodies.deformationScaleFactor = scene.scale  # the ANCF cable, drawn by Exudyn
+
+
+def view_parameters(scene: Scene, size: tuple[int, int]) -> tuple[float, list[float]]:
+    """Zoom (half the visible height, m) and centre point that show the whole crossing."""
+    x0, x1, y0, y1 = scene.bounds()
+    aspect = size[0] / size[1]
+    half_h = max(0.5 * (y1 - y0), 0.5 * (x1 - x0) / aspect) * 1.02
+    return half_h, [0.5 * (x0 + x1), 0.5 * (y0 + y1), 0.0]
+
+
+# ---------------------------------------------------------------------------------------------
+def _node_indices(mbs: Any, node: Any) -> np.ndarray:
+    first = int(mbs.GetNodeODE2Index(node))
+    n = len(mbs.GetNodeOutput(node, _coords()))
+    return np.arange(first, first + n)
+
+
+def _coords() -> Any:
+    import exudyn as exu
+
+    return exu.OutputVariableType.Coordinates
+
+
+def _rot(a: float) -> np.ndarray:
+    ca, sa = np.cos(a), np.sin(a)
+    return np.array([[ca, -sa], [sa, ca]])
+
+
+def _dir(a: float) -> np.ndarray:
+    return np.array([np.cos(a), np.sin(a)])
+
+
+def _zigzag(p0: np.ndarray, p1: np.ndarray, n: int = 6, width: float = 0.15) -> list[list[float]]:
+    """A spring's polyline from p0 to p1 (3D points, z = 0.8)."""
+    d = p1 - p0
+    e = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-9)
+    pts = [p0, p0 + 0.15 * d]
+    for k in range(n):
+        pts.append(p0 + d * (0.15 + 0.7 * (k + 0.5) / n) + width * e * (1 if k % 2 else -1))
+    pts += [p0 + 0.85 * d, p1]
+    return [[float(pt[0]), float(pt[1]), 0.8] for pt in pts]
+
+
+class _Canvas:
+    """Flat polygons at depth z collected into one Exudyn TriangleList (colours per point)."""
+
+    def __init__(self) -> None:
+        self.points: list[np.ndarray] = []
+        self.colors: list[np.ndarray] = []
+        self.triangles: list[np.ndarray] = []
+        self.n = 0
+
+    def _add(self, xy: np.ndarray, tri: np.ndarray, color: Color, z: float) -> None:
+        m = len(xy)
+        self.points.append(np.column_stack([xy, np.full(m, z)]))
+        self.colors.append(np.tile(color, (m, 1)))
+        self.triangles.append(tri + self.n)
+        self.n += m
+
+    def polygon(self, pts: list[tuple[float, float]], color: Color, *, z: float) -> None:
+        """A convex polygon, points counter-clockwise (seen from +z, the camera)."""
+        xy = np.asarray(pts, dtype=float)
+        k = np.arange(1, len(xy) - 1)
+        self._add(xy, np.column_stack([np.zeros_like(k), k, k + 1]), color, z)
+
+    def circle(self, centre: np.ndarray, radius: float, color: Color, *, z: float,
+               n: int = 20) -> None:
+        """A filled circle as a polygon of n sides."""
+        a = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
+        self.polygon(list(zip(centre[0] + radius * np.cos(a), centre[1] + radius * np.sin(a))),
+                     color, z=z)
+
+    def strip(self, x: np.ndarray, top: np.ndarray, bottom: np.ndarray, color: Color, *,
+              z: float) -> None:
+        """The band between two curves over x (quads split into triangles)."""
+        n = len(x)
+        xy = np.concatenate([np.column_stack([x, bottom]), np.column_stack([x, top])])
+        i = np.arange(n - 1)
+        tri = np.concatenate([np.column_stack([i, i + 1, n + i + 1]),
+                              np.column_stack([i, n + i + 1, n + i])])
+        self._add(xy, tri, color, z)
+
+    def data(self) -> dict[str, Any]:
+        """Exudyn graphics data (type TriangleList)."""
+        return {"type": "TriangleList", "points": np.concatenate(self.points).ravel(),
+                "colors": np.concatenate(self.colors).ravel(),
+                "triangles": np.concatenate(self.triangles).ravel().astype(int)}
