@@ -105,6 +105,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="the simulated series the record is compared with (default mid1_mm)")
     run.add_argument("--measured-sign", type=_float("--measured-sign"), default=1.0,
                      metavar="+-1", help="-1 if the sensor reads downward deflections positive")
+    run.add_argument("--save-solution", action="store_true",
+                     help="also write Exudyn's binary solution file solution.sol (every "
+                     "coordinate at every output time) for 'exu-vbi view' and 'animate'")
     _add_sweep_parser(sub)
     pp = sub.add_parser("paper", help="reproduce every table and figure of the paper into DIR, "
                         "with DIR/report.md")
@@ -114,7 +117,63 @@ def build_parser() -> argparse.ArgumentParser:
     pp.add_argument("--workers", type=_int("--workers"), default=None, metavar="N",
                     help="sweep worker processes (default: the number of cores)")
     pp.add_argument("--no-progress", action="store_true", help="no progress bars on stderr")
+    _add_view_parsers(sub)
     return p
+
+
+def _size(text: str) -> tuple[int, int]:
+    """Argparse type: WIDTHxHEIGHT in pixels."""
+    w, sep, h = text.lower().partition("x")
+    try:
+        size = (int(w), int(h))
+    except ValueError:
+        size = (0, 0)
+    if not sep or min(size) < 16 or max(size) > 8192:
+        raise argparse.ArgumentTypeError(f"must be WIDTHxHEIGHT in pixels, 16 to 8192 "
+                                         f"(got {text!r})")
+    return size
+
+
+def _add_view_parsers(sub: argparse._SubParsersAction) -> None:  # type: ignore[type-arg]
+    """Add the 'view' and 'animate' subcommands (a saved run with solution.sol)."""
+    from .graphics import DEFAULT_SCALE, DEFAULT_VEHICLE_SCALE
+
+    def drawing(q: argparse.ArgumentParser, fps: float, slow_motion: float) -> None:
+        q.add_argument("dir", metavar="DIR", help="run folder written by 'exu-vbi run "
+                       "--save-solution' (run.json, solution.sol)")
+        q.add_argument("--scale", type=_float("--scale"), default=DEFAULT_SCALE, metavar="S",
+                       help=f"bridge deflection scale (default {DEFAULT_SCALE:g}: 1 mm is "
+                       f"drawn as {DEFAULT_SCALE / 1000:g} m)")
+        q.add_argument("--vehicle-scale", type=_float("--vehicle-scale"),
+                       default=DEFAULT_VEHICLE_SCALE, metavar="S",
+                       help="scale of the lorry's motion relative to the road "
+                       f"(default {DEFAULT_VEHICLE_SCALE:g})")
+        q.add_argument("--size", type=_size, default=None, metavar="WxH",
+                       help="image / window size in pixels (default 1280x256)")
+        q.add_argument("--fps", type=_float("--fps"), default=fps, metavar="F",
+                       help=f"frames a second (default {fps:g})")
+        q.add_argument("--every", type=_int("--every"), default=None, metavar="N",
+                       help="solution rows (output steps) per frame (default: from --fps "
+                       "and --slow-motion)")
+        q.add_argument("--slow-motion", type=_float("--slow-motion"), default=slow_motion,
+                       metavar="F", help="play F times slower than real time "
+                       f"(default {slow_motion:g})")
+
+    view = sub.add_parser("view", help="open Exudyn's SolutionViewer on a saved run "
+                          "(needs a display)")
+    drawing(view, fps=25.0, slow_motion=4.0)
+    view.add_argument("--time", type=_float("--time"), nargs="+", default=[], metavar="T",
+                      help="with --frame-out: save the OpenGL frame at these times (s)")
+    view.add_argument("--frame-out", default=None, metavar="PNG",
+                      help="file for the frame(s) of --time; with several times it must "
+                      "contain {time}, e.g. frame_{time}.png")
+    view.add_argument("--close-after", type=_float("--close-after"), default=None,
+                      metavar="SECONDS", help="close the viewer after this many seconds")
+    anim = sub.add_parser("animate", help="write a GIF or MP4 animation of a saved run "
+                          "(no display needed: Exudyn's software raytracer)")
+    drawing(anim, fps=20.0, slow_motion=1.0)
+    anim.add_argument("--out", required=True, metavar="FILE",
+                      help="animation file: .gif, or .mp4 (needs ffmpeg)")
 
 
 def spec_from_args(args: argparse.Namespace) -> tuple[object, str | None]:
@@ -275,20 +334,32 @@ def _run(args: argparse.Namespace) -> int:
             raise UsageError(f"--measured: {err}") from None
     out, created = _check_writable(args.out)
     from .simulation import build, solve
+    from .viewer import SOLUTION_FILE, PendingSolution
 
+    pending = PendingSolution(out) if args.save_solution else None
     try:
-        result = solve(build(spec))  # type: ignore[arg-type]
+        result = solve(build(spec),  # type: ignore[arg-type]
+                       solution_file=str(pending.path) if pending else None)
         extra = {}
         if record is not None:
             if args.measured_series not in result.series:
                 raise UsageError(f"--measured-series must be one of {', '.join(result.names)} "
                                  f"(got {args.measured_series!r})")
             extra["measured.json"] = _measured_json(record, result, args.measured_series)
+        result.save(out, extra=extra)
+        if pending is not None:
+            pending.commit()
+        else:  # a solution file of an earlier run in this folder no longer belongs to it
+            (out / SOLUTION_FILE).unlink(missing_ok=True)
     except BaseException:
+        if pending is not None:
+            pending.discard()
         if created:
             _remove_empty(out)
         raise
-    result.save(out, extra=extra)
+    finally:
+        if pending is not None:
+            pending.discard()
     s = spec  # type: ignore[assignment]
     print(f"exu-vbi run: {s.model.name} bridge, {s.vehicle.name}, {s.speed_kmh:g} km/h, "
           f"{s.solver.method}, {result.stats['steps']} steps in "
@@ -306,8 +377,83 @@ def _run(args: argparse.Namespace) -> int:
     if result.message:
         print(f"warning: {result.message}", file=sys.stderr)
     files = ["history.csv", "extremes.csv", "run.json"] + list(extra)
+    if pending is not None:
+        files.append(SOLUTION_FILE)
     print("wrote " + ", ".join(str(out / f) for f in files))
     return 0 if result.success else 1
+
+
+def _check_drawing(args: argparse.Namespace) -> None:
+    for name in ("scale", "vehicle_scale", "fps", "slow_motion"):
+        v = getattr(args, name)
+        if v is not None and not (v > 0 and v < float("inf")):
+            raise UsageError(f"--{name.replace('_', '-')} must be a finite number > 0 "
+                             f"(got {v:g})")
+    if args.every is not None and args.every < 1:
+        raise UsageError(f"--every must be >= 1 (got {args.every})")
+
+
+def _drawing_kw(args: argparse.Namespace) -> dict[str, object]:
+    kw: dict[str, object] = {"scale": args.scale, "vehicle_scale": args.vehicle_scale,
+                             "every": args.every, "fps": args.fps,
+                             "slow_motion": args.slow_motion}
+    if args.size is not None:
+        kw["size"] = args.size
+    return kw
+
+
+def _view(args: argparse.Namespace) -> int:
+    _check_drawing(args)
+    if args.close_after is not None and not args.close_after >= 0:
+        raise UsageError(f"--close-after must be >= 0 (got {args.close_after:g})")
+    times = list(args.time)
+    if times and args.frame_out is None:
+        raise UsageError("--time needs --frame-out PNG")
+    frames: list[tuple[float, str]] = []
+    if args.frame_out is not None:
+        if not times:
+            raise UsageError("--frame-out needs --time T")
+        if len(times) > 1 and "{time}" not in args.frame_out:
+            raise UsageError("--frame-out must contain {time} with several --time values")
+        frames = [(t, args.frame_out.replace("{time}", f"{t:.3f}")) for t in times]
+    from .viewer import RunFolderError, check_run_folder, display_problem, open_viewer
+
+    try:
+        check_run_folder(args.dir)  # a bad folder is reported even without a display
+        # checked before anything starts Exudyn's renderer: without a display it aborts
+        # the process
+        problem = display_problem()
+        if problem is not None:
+            raise UsageError(f"view needs a display: {problem}; 'exu-vbi animate "
+                             f"{args.dir} --out anim.gif' draws without one")
+        report = open_viewer(args.dir, frames=frames, close_after=args.close_after,
+                             **_drawing_kw(args))  # type: ignore[arg-type]
+    except RunFolderError as err:
+        raise UsageError(f"view: {err}") from None
+    except OSError as err:  # a frame could not be saved (the viewer is closed by then)
+        raise UsageError(f"--frame-out: cannot write {err.filename or args.frame_out!r} "
+                         f"({err.strerror or err})") from None
+    for path, t in report.frames:
+        print(f"wrote {path} (t = {t:.3f} s)")
+    return 0
+
+
+def _animate(args: argparse.Namespace) -> int:
+    _check_drawing(args)
+    from .viewer import RunFolderError, write_animation
+
+    try:
+        info = write_animation(args.dir, args.out, **_drawing_kw(args))  # type: ignore[arg-type]
+    except RunFolderError as err:
+        raise UsageError(f"animate: {err}") from None
+    except ValueError as err:
+        raise UsageError(f"--out: {err}") from None
+    except OSError as err:
+        raise UsageError(f"--out: cannot write {args.out!r} ({err.strerror or err})") from None
+    print(f"wrote {info.path}: {info.n_frames} frames of {info.size[0]}x{info.size[1]}, "
+          f"every {info.every} output steps, {info.fps:g} fps (rendered in "
+          f"{info.render_s:.2f} s, encoded in {info.write_s:.2f} s)")
+    return 0
 
 
 def _measured_json(record: object, result: object, series: str) -> str:
@@ -424,6 +570,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return _sweep(args)
         if args.command == "paper":
             return _paper(args)
+        if args.command == "view":
+            return _view(args)
+        if args.command == "animate":
+            return _animate(args)
         raise UsageError(f"unknown command {args.command!r}")
     except UsageError as err:
         print(f"exu-vbi: error: {err}", file=sys.stderr)

@@ -264,16 +264,19 @@ def scene_of(mbs: Any) -> Scene:
 
 
 def configure_visualization(SC: Any, scene: Scene, *, size: tuple[int, int] = DEFAULT_SIZE,
-                            time_text: bool = True) -> None:
-    """Exudyn visualization settings for the scene: only the scene drawn, the given
-    render window size in pixels, and the ANCF cable drawn with the same scale."""
+                            opengl: bool = False) -> None:
+    """Exudyn visualization settings for the scene: only the scene drawn (the scene's own
+    label gives the time), the render window size in pixels, and the ANCF cable drawn with
+    the same scale. ``opengl=True``: for the OpenGL window rather than the raytracer."""
     vs = SC.visualizationSettings
     vs.view0.window.renderWindowSize = [int(size[0]), int(size[1])]
     vs.view0.window.showComputationInfo = False
-    vs.view0.scene.drawCoordinateSystem = 0
+    # Exudyn 1.13.6's OpenGL renderer (Mesa, Xvfb) leaves most filled triangles of the
+    # scene undrawn when no coordinate system is drawn; the small one in the corner fixes it
+    vs.view0.scene.drawCoordinateSystem = 2 if opengl else 0
     vs.general.showSolverInformation = False
     vs.general.showSolutionInformation = False
-    vs.general.showSolverTime = time_text
+    vs.general.showSolverTime = False
     vs.general.showHelpOnStartup = 0
     vs.general.autoFitScene = False  # the view is set from the scene's bounds
     vs.general.circleTiling = 24

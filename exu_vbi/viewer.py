@@ -131,6 +131,19 @@ class PendingSolution:
 # ---------------------------------------------------------------------------------------------
 # a saved run, rebuilt
 # ---------------------------------------------------------------------------------------------
+def check_run_folder(directory: str | os.PathLike[str]) -> tuple[Path, Path]:
+    """Paths of ``run.json`` and ``solution.sol`` in a run folder; :class:`RunFolderError`
+    if either is missing."""
+    d = Path(directory)
+    meta_path, sol_path = d / "run.json", d / SOLUTION_FILE
+    if not meta_path.is_file():
+        raise RunFolderError(f"{str(d)!r} is not a run folder (no run.json)")
+    if not sol_path.is_file():
+        raise RunFolderError(f"no {SOLUTION_FILE} in {str(d)!r}: write one with "
+                             "'exu-vbi run ... --save-solution'")
+    return meta_path, sol_path
+
+
 def load_run(directory: str | os.PathLike[str], *, scale: float = DEFAULT_SCALE,
              vehicle_scale: float = DEFAULT_VEHICLE_SCALE) -> tuple[Model, Solution]:
     """Rebuild the model of a run folder with its drawing and load its solution file.
@@ -139,12 +152,7 @@ def load_run(directory: str | os.PathLike[str], *, scale: float = DEFAULT_SCALE,
     does not fit the model (another run's file).
     """
     d = Path(directory)
-    meta_path, sol_path = d / "run.json", d / SOLUTION_FILE
-    if not meta_path.is_file():
-        raise RunFolderError(f"{str(d)!r} is not a run folder (no run.json)")
-    if not sol_path.is_file():
-        raise RunFolderError(f"no {SOLUTION_FILE} in {str(d)!r}: write one with "
-                             "'exu-vbi run ... --save-solution'")
+    meta_path, sol_path = check_run_folder(d)
     try:
         spec = RunSpec.from_dict(json.loads(meta_path.read_text())["spec"])
     except (KeyError, TypeError, ValueError) as err:
@@ -299,6 +307,9 @@ def _write_atomically(path: Path, write: Any) -> None:
     os.close(fd)
     try:
         write(tmp)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes the file private
         os.replace(tmp, path)
     finally:
         if os.path.exists(tmp):
@@ -374,7 +385,7 @@ def open_viewer(directory: str | os.PathLike[str], *, scale: float = DEFAULT_SCA
     model, solution = load_run(directory, scale=scale, vehicle_scale=vehicle_scale)
     SC, mbs = model.SC, model.mbs
     scene: Scene = scene_of(mbs)
-    configure_visualization(SC, scene, size=size)
+    configure_visualization(SC, scene, size=size, opengl=True)
     t0 = _time.perf_counter()
     SC.renderer.Start()
     try:
