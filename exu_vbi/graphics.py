@@ -112,16 +112,20 @@ class Scene:
         return (-back, L + back, -DECK_DEPTH - PIER_HEIGHT, BODY_HEIGHT + 3.5)
 
     def road(self, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Points x (N,) over the scene and the true road surface w + r (N,) in m there
-        (bridge deflection w, zero off the bridge, plus the road profile r)."""
+        """Return points x (N,) over the scene and the true road surface there (N,) in m.
+
+        The surface is the bridge deflection w (zero off the bridge) plus the road profile r.
+        """
         qb = q[self._indices()["bridge"]]
         w = np.zeros_like(self._x)
         w[self._on] = self._W @ qb
         return self._x, w + self.contact.road.elevation(self._x)
 
     def _indices(self) -> dict[str, np.ndarray]:
-        """System ODE2 indices of the bridge coordinates and of each vehicle node (lazily:
-        Exudyn numbers the coordinates in Assemble, after the scene is attached)."""
+        """Return the system ODE2 indices of the bridge coordinates and of each vehicle node.
+
+        Found lazily: Exudyn numbers the coordinates in Assemble, after the scene is attached.
+        """
         if self._index is None:
             mbs = self.mbs
             ind: dict[str, np.ndarray] = {}
@@ -135,7 +139,7 @@ class Scene:
 
     # -- drawing --------------------------------------------------------------------------
     def draw(self, q: np.ndarray, t: float) -> list[dict[str, Any]]:
-        """Exudyn graphics data of the scene for system coordinates q (ODE2) at time t (s)."""
+        """Return Exudyn graphics data of the scene for ODE2 coordinates q at time t (s)."""
         import exudyn.graphics as gr
 
         s = self.scale
@@ -191,9 +195,11 @@ class Scene:
         xc = ref["bogie"][0] + bogie[0]
 
         def lift(xr: np.ndarray, yr: np.ndarray, u: np.ndarray) -> np.ndarray:
-            """Drawn points of reference (xr, yr) displaced up by u (m): the road under
-            them with the bridge scale, the motion relative to the road with the
-            vehicle scale."""
+            """Return the drawn points of reference (xr, yr) displaced up by u (m).
+
+            The road under them is drawn with the bridge scale, the motion relative to
+            the road with the vehicle scale.
+            """
             r = road(xr)
             return np.column_stack([xr, yr + self.scale * r + self.vehicle_scale * (u - r)])
 
@@ -226,7 +232,7 @@ class Scene:
         lines = []
         tops = on_body([(a, h0 + 0.35), (-b, h0 + 0.35)])
         bases = [axles[0], on_bogie(np.zeros(1), np.zeros(1))[0]]
-        for base, top in zip(bases, tops):
+        for base, top in zip(bases, tops, strict=True):
             lines.append(gr.Lines(_zigzag(base, np.asarray(top)), color=list(SPRING)))
         return lines
 
@@ -249,14 +255,14 @@ def attach_graphics(mbs: Any, bridge: BridgeHandle, vehicle: VehicleHandle,
         q = np.asarray(mbs.systemData.GetODE2Coordinates(vis))
         return scene.draw(q, float(mbs.systemData.GetTime(vis)))
 
-    mbs.AddObject(ObjectGround(name="exu_vbi_scene",
-                               visualization=VObjectGround(graphicsDataUserFunction=draw)))
+    vis_ground = VObjectGround(graphicsDataUserFunction=draw)  # type: ignore[arg-type]
+    mbs.AddObject(ObjectGround(name="exu_vbi_scene", visualization=vis_ground))
     mbs.variables[SCENE_KEY] = scene
     return scene
 
 
 def scene_of(mbs: Any) -> Scene:
-    """The :class:`Scene` attached to ``mbs`` by :func:`attach_graphics`."""
+    """Return the :class:`Scene` attached to ``mbs`` by :func:`attach_graphics`."""
     scene = mbs.variables.get(SCENE_KEY)
     if scene is None:
         raise ValueError("the model has no graphics: build it with build(spec, graphics=True)")
@@ -265,9 +271,12 @@ def scene_of(mbs: Any) -> Scene:
 
 def configure_visualization(SC: Any, scene: Scene, *, size: tuple[int, int] = DEFAULT_SIZE,
                             opengl: bool = False) -> None:
-    """Exudyn visualization settings for the scene: only the scene drawn (the scene's own
-    label gives the time), the render window size in pixels, and the ANCF cable drawn with
-    the same scale. ``opengl=True``: for the OpenGL window rather than the raytracer."""
+    """Set Exudyn's visualization settings for the scene.
+
+    Only the scene is drawn (its own label gives the time), the render window is ``size``
+    pixels, and the ANCF cable is drawn with the scene's scale. ``opengl=True``: for the
+    OpenGL window rather than the raytracer.
+    """
     vs = SC.visualizationSettings
     vs.view0.window.renderWindowSize = [int(size[0]), int(size[1])]
     vs.view0.window.showComputationInfo = False
@@ -287,7 +296,7 @@ def configure_visualization(SC: Any, scene: Scene, *, size: tuple[int, int] = DE
 
 
 def view_parameters(scene: Scene, size: tuple[int, int]) -> tuple[float, list[float]]:
-    """Zoom (half the visible height, m) and centre point that show the whole crossing."""
+    """Return the zoom (half the visible height, m) and centre that show the crossing."""
     x0, x1, y0, y1 = scene.bounds()
     aspect = size[0] / size[1]
     half_h = max(0.5 * (y1 - y0), 0.5 * (x1 - x0) / aspect) * 1.02
@@ -317,7 +326,7 @@ def _dir(a: float) -> np.ndarray:
 
 
 def _zigzag(p0: np.ndarray, p1: np.ndarray, n: int = 6, width: float = 0.15) -> list[list[float]]:
-    """A spring's polyline from p0 to p1 (3D points, z = 0.8)."""
+    """Return a spring's polyline from p0 to p1 (3D points, z = 0.8)."""
     d = p1 - p0
     e = np.array([-d[1], d[0]]) / max(float(np.hypot(*d)), 1e-9)
     pts = [p0, p0 + 0.15 * d]
@@ -344,21 +353,22 @@ class _Canvas:
         self.n += m
 
     def polygon(self, pts: list[tuple[float, float]], color: Color, *, z: float) -> None:
-        """A convex polygon, points counter-clockwise (seen from +z, the camera)."""
+        """Add a convex polygon, points counter-clockwise (seen from +z, the camera)."""
         xy = np.asarray(pts, dtype=float)
         k = np.arange(1, len(xy) - 1)
         self._add(xy, np.column_stack([np.zeros_like(k), k, k + 1]), color, z)
 
     def circle(self, centre: np.ndarray, radius: float, color: Color, *, z: float,
                n: int = 20) -> None:
-        """A filled circle as a polygon of n sides."""
+        """Add a filled circle as a polygon of n sides."""
         a = np.linspace(0.0, 2 * np.pi, n, endpoint=False)
-        self.polygon(list(zip(centre[0] + radius * np.cos(a), centre[1] + radius * np.sin(a))),
+        self.polygon(list(zip(centre[0] + radius * np.cos(a), centre[1] + radius * np.sin(a),
+                              strict=True)),
                      color, z=z)
 
     def strip(self, x: np.ndarray, top: np.ndarray, bottom: np.ndarray, color: Color, *,
               z: float) -> None:
-        """The band between two curves over x (quads split into triangles)."""
+        """Add the band between two curves over x (quads split into triangles)."""
         n = len(x)
         xy = np.concatenate([np.column_stack([x, bottom]), np.column_stack([x, top])])
         i = np.arange(n - 1)
@@ -367,7 +377,7 @@ class _Canvas:
         self._add(xy, tri, color, z)
 
     def data(self) -> dict[str, Any]:
-        """Exudyn graphics data (type TriangleList)."""
+        """Return the Exudyn graphics data (type TriangleList)."""
         return {"type": "TriangleList", "points": np.concatenate(self.points).ravel(),
                 "colors": np.concatenate(self.colors).ravel(),
                 "triangles": np.concatenate(self.triangles).ravel().astype(int)}

@@ -93,8 +93,11 @@ def load_solution(path: str | os.PathLike[str]) -> Solution:
 
 
 def solution_coordinates(model: Model, solution: Solution) -> dict[str, np.ndarray]:
-    """The solution's coordinates by part: ``'bridge'`` (T, n_b), the bridge coordinates in
-    the order of the contact and the sensors, and one (T, k) array per vehicle node name."""
+    """Split the solution's coordinates by part.
+
+    Returns ``'bridge'`` (T, n_b), the bridge coordinates in the order of the contact and
+    the sensors, and one (T, k) array per vehicle node name.
+    """
     mbs = model.mbs
 
     def cols(node: Any) -> np.ndarray:
@@ -109,8 +112,10 @@ def solution_coordinates(model: Model, solution: Solution) -> dict[str, np.ndarr
 
 
 class PendingSolution:
-    """A solution file written in a hidden temporary folder inside ``directory`` and moved in
-    by :meth:`commit` (so a failed run leaves no half-written ``solution.sol``)."""
+    """A solution file written in a hidden temporary folder inside ``directory``.
+
+    :meth:`commit` moves it in, so a failed run leaves no half-written ``solution.sol``.
+    """
 
     def __init__(self, directory: str | os.PathLike[str]) -> None:
         self.directory = Path(directory).resolve()
@@ -132,8 +137,10 @@ class PendingSolution:
 # a saved run, rebuilt
 # ---------------------------------------------------------------------------------------------
 def check_run_folder(directory: str | os.PathLike[str]) -> tuple[Path, Path]:
-    """Paths of ``run.json`` and ``solution.sol`` in a run folder; :class:`RunFolderError`
-    if either is missing."""
+    """Return the paths of ``run.json`` and ``solution.sol`` in a run folder.
+
+    Raises :class:`RunFolderError` if either is missing.
+    """
     d = Path(directory)
     meta_path, sol_path = d / "run.json", d / SOLUTION_FILE
     if not meta_path.is_file():
@@ -160,10 +167,11 @@ def load_run(directory: str | os.PathLike[str], *, scale: float = DEFAULT_SCALE,
     solution = load_solution(sol_path)
     model = build(spec, graphics=True)
     n = len(model.mbs.systemData.GetODE2Coordinates())
-    t_last = model.n_steps * spec.solver.step
+    step = float(spec.solver.step)  # type: ignore[arg-type]  # resolved by SolverSettings
+    t_last = model.n_steps * step
     # the last row is the end of the run, give or take one output period (explicit solvers)
     if solution.coordinates.shape[1] != n or \
-            abs(solution.time[-1] - t_last) > spec.solver.output_step + 1e-9:
+            abs(solution.time[-1] - t_last) > float(spec.solver.output_step) + 1e-9:  # type: ignore[arg-type]
         raise RunFolderError(
             f"{SOLUTION_FILE} in {str(d)!r} does not belong to its run.json ({n} coordinates "
             f"up to {t_last:g} s expected, the file has {solution.coordinates.shape[1]} up to "
@@ -174,8 +182,10 @@ def load_run(directory: str | os.PathLike[str], *, scale: float = DEFAULT_SCALE,
 
 
 def _set_state(model: Model, solution: Solution, row: int) -> None:
-    """Put row ``row`` into the current and the visualization state (the raytracer draws
-    the current state, the OpenGL viewer the visualization state)."""
+    """Put row ``row`` into the current and the visualization state.
+
+    The raytracer draws the current state, the OpenGL viewer the visualization state.
+    """
     import exudyn as exu
     from exudyn.utilities import SetSolutionState
 
@@ -192,8 +202,7 @@ def _set_view(model: Model, size: tuple[int, int]) -> None:
 
 
 def default_every(solution: Solution, fps: float, slow_motion: float = 1.0) -> int:
-    """Rows per frame that play the run at ``fps`` frames a second, ``slow_motion`` times
-    slower than real time."""
+    """Return the rows per frame that play at ``fps``, ``slow_motion`` times real time."""
     dt = float(np.median(np.diff(solution.time))) if solution.n_rows > 1 else 1.0
     return max(1, int(round(1.0 / (fps * slow_motion * dt))))
 
@@ -203,8 +212,10 @@ def default_every(solution: Solution, fps: float, slow_motion: float = 1.0) -> i
 # ---------------------------------------------------------------------------------------------
 def render_frames(model: Model, solution: Solution, rows: Sequence[int], *,
                   size: tuple[int, int] = DEFAULT_SIZE) -> Iterator[np.ndarray]:
-    """RGB images (height, width, 3) uint8 of the given solution rows, drawn by Exudyn's
-    software raytracer (no display, no OpenGL)."""
+    """Yield RGB images (height, width, 3) uint8 of the given solution rows.
+
+    Drawn by Exudyn's software raytracer: no display, no OpenGL.
+    """
     SC = model.SC
     configure_visualization(SC, scene_of(model.mbs), size=size)
     first = True
@@ -415,8 +426,10 @@ def open_viewer(directory: str | os.PathLike[str], *, scale: float = DEFAULT_SCA
 
 
 class _Closer:
-    """Sets Exudyn's render-engine stop flag after ``seconds`` (and keeps setting it: the
-    SolutionViewer clears the flag when it starts), which closes the viewer."""
+    """Set Exudyn's render-engine stop flag after ``seconds``, which closes the viewer.
+
+    The flag is set again every 0.1 s: the SolutionViewer clears it when it starts.
+    """
 
     def __init__(self, mbs: Any, seconds: float | None) -> None:
         self.fired = False
