@@ -20,8 +20,9 @@ lorry's motion *relative to the road under it* s_v times (default 50: the paper'
 has the body 21 mm below equilibrium, a scale that shows the bridge's millimetre would
 throw the lorry metres). A point of the lorry displaced by u over road height r is drawn
 at s r + s_v (u - r), so the wheels stay on the drawn road (their tyre compression is drawn
-s_v times). The ANCF bridge is in addition drawn by Exudyn itself (its cable elements), with
-Exudyn's ``bodies.deformationScaleFactor`` set to s, so it lies on the road line.
+s_v times). Exudyn also draws the ANCF bridge's cable elements itself, at their true
+(millimetre) deflection: a line on the grey reference line (in Exudyn 1.13.6
+``bodies.deformationScaleFactor`` does not scale ANCFCable2D, in neither renderer).
 """
 
 from __future__ import annotations
@@ -269,13 +270,12 @@ def scene_of(mbs: Any) -> Scene:
     return scene  # type: ignore[no-any-return]
 
 
-def configure_visualization(SC: Any, scene: Scene, *, size: tuple[int, int] = DEFAULT_SIZE,
+def configure_visualization(SC: Any, *, size: tuple[int, int] = DEFAULT_SIZE,
                             opengl: bool = False) -> None:
     """Set Exudyn's visualization settings for the scene.
 
-    Only the scene is drawn (its own label gives the time), the render window is ``size``
-    pixels, and the ANCF cable is drawn with the scene's scale. ``opengl=True``: for the
-    OpenGL window rather than the raytracer.
+    Only the scene is drawn (its own label gives the time) and the render window is
+    ``size`` pixels. ``opengl=True``: for the OpenGL window rather than the raytracer.
     """
     vs = SC.visualizationSettings
     vs.view0.window.renderWindowSize = [int(size[0]), int(size[1])]
@@ -292,7 +292,6 @@ def configure_visualization(SC: Any, scene: Scene, *, size: tuple[int, int] = DE
     vs.openGL.lineWidth = 2  # the road line over the deck
     for group in (vs.nodes, vs.connectors, vs.markers, vs.loads, vs.sensors):
         group.show = False
-    vs.bodies.deformationScaleFactor = scene.scale  # the ANCF cable, drawn by Exudyn
 
 
 def view_parameters(scene: Scene, size: tuple[int, int]) -> tuple[float, list[float]]:

@@ -35,7 +35,6 @@ from .graphics import (
     DEFAULT_SCALE,
     DEFAULT_SIZE,
     DEFAULT_VEHICLE_SCALE,
-    Scene,
     configure_visualization,
     scene_of,
     view_parameters,
@@ -217,7 +216,7 @@ def render_frames(model: Model, solution: Solution, rows: Sequence[int], *,
     Drawn by Exudyn's software raytracer: no display, no OpenGL.
     """
     SC = model.SC
-    configure_visualization(SC, scene_of(model.mbs), size=size)
+    configure_visualization(SC, size=size)
     first = True
     for row in rows:
         _set_state(model, solution, int(row))
@@ -395,8 +394,7 @@ def open_viewer(directory: str | os.PathLike[str], *, scale: float = DEFAULT_SCA
         raise RuntimeError(problem)
     model, solution = load_run(directory, scale=scale, vehicle_scale=vehicle_scale)
     SC, mbs = model.SC, model.mbs
-    scene: Scene = scene_of(mbs)
-    configure_visualization(SC, scene, size=size, opengl=True)
+    configure_visualization(SC, size=size, opengl=True)
     t0 = _time.perf_counter()
     SC.renderer.Start()
     try:
