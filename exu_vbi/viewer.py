@@ -200,10 +200,19 @@ def _set_view(model: Model, size: tuple[int, int]) -> None:
     model.SC.renderer.SetModelView(zoom=zoom, centerPoint=centre)
 
 
-def default_every(solution: Solution, fps: float, slow_motion: float = 1.0) -> int:
-    """Return the rows per frame that play at ``fps``, ``slow_motion`` times real time."""
-    dt = float(np.median(np.diff(solution.time))) if solution.n_rows > 1 else 1.0
-    return max(1, int(round(1.0 / (fps * slow_motion * dt))))
+def default_every(output_step: float, fps: float, slow_motion: float = 1.0) -> int:
+    """Return the output steps per frame that play at ``fps``, ``slow_motion`` x slower."""
+    return max(1, int(round(1.0 / (fps * slow_motion * output_step))))
+
+
+def frame_rows(solution: Solution, frame_step: float) -> list[int]:
+    """Return the solution rows nearest to the times 0, frame_step, 2 frame_step, ... (s).
+
+    On a fixed output grid these are every k-th row; an explicit solver's file (DOPRI5)
+    has rows at its own steps.
+    """
+    times = np.arange(0.0, solution.time[-1] + 1e-9, frame_step)
+    return [solution.row_at(t) for t in times]
 
 
 # ---------------------------------------------------------------------------------------------
@@ -255,7 +264,7 @@ def write_animation(directory: str | os.PathLike[str], out: str | os.PathLike[st
     fps
         Frames per second of the animation.
     every
-        Solution rows per frame; default: real time at ``fps`` divided by ``slow_motion``.
+        Output steps per frame; default: real time at ``fps`` divided by ``slow_motion``.
     scale, vehicle_scale
         Drawing scales (:class:`exu_vbi.graphics.Scene`).
     size
@@ -271,8 +280,9 @@ def write_animation(directory: str | os.PathLike[str], out: str | os.PathLike[st
     if suffix == ".mp4" and (size[0] % 2 or size[1] % 2):
         raise ValueError(f"an .mp4 animation needs an even width and height (got {size})")
     model, solution = load_run(directory, scale=scale, vehicle_scale=vehicle_scale)
-    step = every if every is not None else default_every(solution, fps, slow_motion)
-    rows = list(range(0, solution.n_rows, step))
+    dt = float(model.spec.solver.output_step)  # type: ignore[arg-type]
+    step = every if every is not None else default_every(dt, fps, slow_motion)
+    rows = frame_rows(solution, step * dt)
     t0 = _time.perf_counter()
     frames = list(render_frames(model, solution, rows, size=size))
     t1 = _time.perf_counter()
@@ -379,7 +389,7 @@ def open_viewer(directory: str | os.PathLike[str], *, scale: float = DEFAULT_SCA
         Drawing scales and render window size in pixels.
     fps, every, slow_motion
         Playback: frames a second, solution rows per frame (default: ``slow_motion`` times
-        slower than real time).
+        slower than real time; on the output grid a row is an output step).
     frames
         (time s, PNG path) pairs: before the viewer starts, the OpenGL renderer draws each
         time and the image is saved.
@@ -409,7 +419,9 @@ def open_viewer(directory: str | os.PathLike[str], *, scale: float = DEFAULT_SCA
             save_image(np.asarray(SC.renderer.RedrawAndGetImage()), path)
             saved.append((Path(path), float(solution.time[row])))
         _set_state(model, solution, 0)
-        step = every if every is not None else default_every(solution, fps, slow_motion)
+        # the viewer steps rows: on the output grid (implicit solvers) rows are output steps
+        dt = float(np.median(np.diff(solution.time))) if solution.n_rows > 1 else 1.0
+        step = every if every is not None else default_every(dt, fps, slow_motion)
         closer = _Closer(mbs, close_after)
         try:
             mbs.SolutionViewer(solution.raw, rowIncrement=step, timeout=1.0 / fps,
