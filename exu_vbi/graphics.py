@@ -12,7 +12,8 @@ Exudyn's SolutionViewer and renderer set from a solution file:
   undeflected deck top as a grey line; supports as piers;
 - the Tatra 815 as its body (cab, frame, cargo box; bounce and pitch), the front axle and
   the rear tandem bogie (bounce and pitch) with their wheels, and the suspensions as lines;
-  a moving force as an arrow.
+  point-mass vehicles (quarter cars) as blocks and a wheel on springs; a moving force or
+  mass as an arrow.
 
 Horizontal positions are true; vertical displacements are exaggerated (vertically only, so
 the lorry shears rather than rotates): the road surface s times (default 500), and the
@@ -162,15 +163,18 @@ class Scene:
         lines = [gr.Lines([[0.0, 0.0, 0.1], [L, 0.0, 0.1]], color=list(REFERENCE)),
                  gr.Lines(np.column_stack([x, top, np.full_like(x, 0.2)]).tolist(),
                           color=list(ROAD))]
+        road = lambda xp: np.interp(xp, x, r)  # noqa: E731
         if isinstance(self.vehicle.params, Tatra815):
-            lines += self._draw_tatra(c, q, lambda xp: np.interp(xp, x, r))
+            lines += self._draw_tatra(c, q, road)
+        elif self.vehicle.nodes:
+            lines += self._draw_masses(c, q, road)
         else:
             lines += self._draw_forces(t)
         out = [c.data()] + lines
         if self.label:
             text = f"t = {t:.3f} s    bridge deflection x {s:g}"
-            if isinstance(self.vehicle.params, Tatra815):
-                text += f", lorry relative to the road x {self.vehicle_scale:g}"
+            if self.vehicle.nodes:
+                text += f", vehicle relative to the road x {self.vehicle_scale:g}"
             out.append(gr.Text([x0 + 0.5, y1 - 0.5, 1.0], text, color=list(TEXT)))
         return out
 
@@ -182,6 +186,47 @@ class Scene:
             out.append(gr.Arrow([float(xw), 3.0, 0.5], [0.0, -2.6, 0.0], 0.12,
                                 color=list(FORCE)))
         return out
+
+    def _lift(self, road: Any, xr: np.ndarray, yr: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Return the drawn points of reference (xr, yr) displaced up by u (m).
+
+        The road under them is drawn with the bridge scale, the motion relative to the road
+        with the vehicle scale.
+        """
+        h = road(xr)
+        return np.column_stack([xr, yr + self.scale * h + self.vehicle_scale * (u - h)])
+
+    def _draw_masses(self, c: _Canvas, q: np.ndarray, road: Any) -> list[dict[str, Any]]:
+        """Draw point-mass vehicles (quarter cars).
+
+        A node named 'axle' is a wheel, the others are blocks, with springs between them and
+        from the lowest block to the road.
+        """
+        import exudyn.graphics as gr
+
+        ind, ref = self._indices(), self._reference
+        lines = []
+        below = None
+        for name in self.vehicle.nodes:  # bottom up, as the vehicle builds them
+            d = q[ind[name]]
+            xy = self._lift(road, np.array([ref[name][0] + d[0]]), np.array([ref[name][1]]),
+                            d[1:2])[0]
+            if name == "axle":
+                c.circle(xy, WHEEL_RADIUS, TYRE, z=0.6)
+                c.circle(xy, 0.28, HUB, z=0.7)
+                top = xy
+            else:
+                w, h = 1.6, 0.8
+                c.polygon([(xy[0] - w / 2, xy[1] - h / 2), (xy[0] + w / 2, xy[1] - h / 2),
+                           (xy[0] + w / 2, xy[1] + h / 2), (xy[0] - w / 2, xy[1] + h / 2)],
+                          BOX, z=0.3)
+                top = xy + np.array([0.0, h / 2])
+                base = below if below is not None else \
+                    np.array([xy[0], self.scale * float(road(np.array([xy[0]]))[0])])
+                lines.append(gr.Lines(_zigzag(base, xy - np.array([0.0, h / 2])),
+                                      color=list(SPRING)))
+            below = top
+        return lines
 
     def _draw_tatra(self, c: _Canvas, q: np.ndarray, road: Any) -> list[dict[str, Any]]:
         import exudyn.graphics as gr
@@ -196,13 +241,7 @@ class Scene:
         xc = ref["bogie"][0] + bogie[0]
 
         def lift(xr: np.ndarray, yr: np.ndarray, u: np.ndarray) -> np.ndarray:
-            """Return the drawn points of reference (xr, yr) displaced up by u (m).
-
-            The road under them is drawn with the bridge scale, the motion relative to
-            the road with the vehicle scale.
-            """
-            r = road(xr)
-            return np.column_stack([xr, yr + self.scale * r + self.vehicle_scale * (u - r)])
+            return self._lift(road, xr, yr, u)
 
         def on_body(pts: list[tuple[float, float]]) -> list[tuple[float, float]]:
             xi, eta = np.asarray(pts, dtype=float).T  # from the centre of gravity

@@ -19,6 +19,7 @@ from PIL import Image, ImageSequence
 import exu_vbi as vbi
 from exu_vbi import graphics
 from exu_vbi.cli import main
+from exu_vbi.params import VEHICLES
 from exu_vbi.simulation import SimulationError, build, solve
 from exu_vbi.viewer import (
     SOLUTION_FILE,
@@ -154,6 +155,16 @@ def test_raytraced_frames_show_the_lorry_driving_and_the_bridge_deflecting(run_d
     sag = _deck_bottom(f1, col) - _deck_bottom(f0, col)
     assert sag == pytest.approx(-graphics.DEFAULT_SCALE * w_mid * px_per_m, abs=2.0)
     assert sag > 4
+
+
+@pytest.mark.parametrize("name", sorted(VEHICLES))
+def test_every_vehicle_is_drawn(tmp_path, name):
+    m = build(vbi.RunSpec(vehicle=VEHICLES[name](), t_end=0.6), graphics=True)
+    solve(m, solution_file=str(tmp_path / SOLUTION_FILE))
+    sol = load_solution(tmp_path / SOLUTION_FILE)
+    f0, f1 = render_frames(m, sol, [sol.row_at(0.1), sol.row_at(0.5)], size=(640, 128))
+    assert f0.std() > 10 and f1.std() > 10  # not blank (a uniform image: 0)
+    assert np.abs(f0.astype(int) - f1).mean() > 0.1  # grey levels: the load moved 7.8 m
 
 
 def test_animate_writes_a_gif(run_dir, tmp_path, capsys):
