@@ -435,6 +435,9 @@ def _view(args: argparse.Namespace) -> int:
                          f"({err.strerror or err})") from None
     for path, t in report.frames:
         print(f"wrote {path} (t = {t:.3f} s)")
+    how = "closed after" if report.closed_by_timer else "open for"
+    print(f"exu-vbi view: {how} {report.open_s:.1f} s, the viewer drew the scene "
+          f"{report.draws} times, up to t = {report.last_time:.3f} s")
     return 0
 
 

@@ -78,6 +78,8 @@ class Scene:
         it; a point of the lorry displaced by u over road height r is drawn at
         s r + s_v (u - r) (with s_v = s, everything is simply exaggerated s times)
     label : whether to draw the time and scale label
+    draws, last_time : how often Exudyn asked for the scene and the time of the last call
+        (s): what a viewer showed
     """
 
     mbs: Any = field(repr=False)
@@ -87,6 +89,8 @@ class Scene:
     scale: float = DEFAULT_SCALE
     vehicle_scale: float = DEFAULT_VEHICLE_SCALE
     label: bool = True
+    draws: int = 0
+    last_time: float = 0.0
     _x: np.ndarray = field(init=False, repr=False)
     _on: np.ndarray = field(init=False, repr=False)
     _W: np.ndarray = field(init=False, repr=False)
@@ -293,7 +297,10 @@ def attach_graphics(mbs: Any, bridge: BridgeHandle, vehicle: VehicleHandle,
 
     def draw(mbs: Any, item: int) -> list[dict[str, Any]]:
         q = np.asarray(mbs.systemData.GetODE2Coordinates(vis))
-        return scene.draw(q, float(mbs.systemData.GetTime(vis)))
+        t = float(mbs.systemData.GetTime(vis))
+        scene.draws += 1
+        scene.last_time = t
+        return scene.draw(q, t)
 
     vis_ground = VObjectGround(graphicsDataUserFunction=draw)  # type: ignore[arg-type]
     mbs.AddObject(ObjectGround(name="exu_vbi_scene", visualization=vis_ground))

@@ -366,9 +366,15 @@ def display_problem() -> str | None:
 
 @dataclass(frozen=True)
 class ViewerReport:
-    """What :func:`open_viewer` did: frames saved (path, time s) and how it ended."""
+    """What :func:`open_viewer` did.
+
+    Frames saved (path, time s), how often the viewer drew the scene and the time it
+    reached (s), whether the timer closed it, and how long it was open (s).
+    """
 
     frames: list[tuple[Path, float]]
+    draws: int
+    last_time: float
     closed_by_timer: bool
     open_s: float
 
@@ -422,6 +428,8 @@ def open_viewer(directory: str | os.PathLike[str], *, scale: float = DEFAULT_SCA
         # the viewer steps rows: on the output grid (implicit solvers) rows are output steps
         dt = float(np.median(np.diff(solution.time))) if solution.n_rows > 1 else 1.0
         step = every if every is not None else default_every(dt, fps, slow_motion)
+        scene = scene_of(mbs)
+        scene.draws = 0
         closer = _Closer(mbs, close_after)
         try:
             mbs.SolutionViewer(solution.raw, rowIncrement=step, timeout=1.0 / fps,
@@ -431,8 +439,8 @@ def open_viewer(directory: str | os.PathLike[str], *, scale: float = DEFAULT_SCA
             closer.stop()
     finally:
         SC.renderer.Stop()
-    return ViewerReport(frames=saved, closed_by_timer=closer.fired,
-                        open_s=_time.perf_counter() - t0)
+    return ViewerReport(frames=saved, draws=scene.draws, last_time=scene.last_time,
+                        closed_by_timer=closer.fired, open_s=_time.perf_counter() - t0)
 
 
 class _Closer:

@@ -7,6 +7,7 @@ OpenGL frame shows the same scene as the raytraced one.
 
 import csv
 import os
+import re
 import select
 import shutil
 import subprocess
@@ -295,6 +296,12 @@ def test_view_opens_the_solution_viewer_under_xvfb(run_dir, xvfb, tmp_path):
                           capture_output=True, text=True, env=env, timeout=120)
     assert proc.returncode == 0, proc.stderr  # the viewer ran and was closed after 2 s
     assert "wrote" in proc.stdout and "Traceback" not in proc.stderr
+    # it played: in 2 s at 25 frames a second, 4x slower than real time, some 50 frames
+    # up to t = 0.5 s (start-up on a loaded machine takes some of the 2 s)
+    m = re.search(r"closed after [\d.]+ s, the viewer drew the scene (\d+) times, up to "
+                  r"t = ([\d.]+) s", proc.stdout)
+    assert m is not None, proc.stdout
+    assert int(m.group(1)) >= 10 and float(m.group(2)) >= 0.05
     f0 = np.asarray(Image.open(tmp_path / "frame_0.000.png").convert("RGB"))
     f1 = np.asarray(Image.open(tmp_path / "frame_0.800.png").convert("RGB"))
     size = graphics.DEFAULT_SIZE
