@@ -1,4 +1,4 @@
-"""Command line: ``exu-vbi run ...`` and ``exu-vbi sweep ...``.
+"""Command line: ``exu-vbi run | sweep | paper | view | animate``.
 
 Every bad input ends in one line on stderr, ``exu-vbi: error: <what> ...``, and exit code 2,
 before anything is computed or written.

@@ -120,6 +120,9 @@ def simulation_settings(solver: SolverSettings, n: int, *, sparse: bool = False,
         ss.solution.file.name = solution_file
         ss.solution.file.binary = True
         ss.solution.file.writePeriod = solver.output_step
+        # the viewer needs coordinates only: a third of the file without these
+        ss.solution.file.export.velocities = False
+        ss.solution.file.export.accelerations = False
     ss.parallel.numberOfThreads = 1
     ti.reuseConstantMassMatrix = not varying_mass
     ga = ti.generalizedAlpha
