@@ -12,6 +12,10 @@ import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .spec import RunSpec
 
 EXIT_USAGE = 2
 
@@ -176,7 +180,7 @@ def _add_view_parsers(sub: argparse._SubParsersAction) -> None:  # type: ignore[
                       help="animation file: .gif, or .mp4 (needs ffmpeg)")
 
 
-def spec_from_args(args: argparse.Namespace) -> tuple[object, str | None]:
+def spec_from_args(args: argparse.Namespace) -> tuple[RunSpec, str | None]:
     """The RunSpec the options describe (and a case file's sweep speeds, if any)."""
     import dataclasses
 
@@ -223,7 +227,8 @@ def spec_from_args(args: argparse.Namespace) -> tuple[object, str | None]:
         solver = base.solver
         if args.solver is not None and args.solver != solver.method:
             # a new method starts from its own default step unless --step is given
-            solver = dataclasses.replace(solver, method=args.solver, step=None, output_step=None)
+            solver = dataclasses.replace(solver, method=args.solver,
+                                         step=None, output_step=None)  # type: ignore[arg-type]
         sol_kw = {k: v for k, v in (("step", args.step), ("output_step", args.output_step),
                                     ("spectral_radius", args.spectral_radius)) if v is not None}
         if "step" in sol_kw and args.output_step is None:
@@ -231,7 +236,7 @@ def spec_from_args(args: argparse.Namespace) -> tuple[object, str | None]:
         solver = dataclasses.replace(solver, **sol_kw)
 
         bridge, vehicle = apply_settings(base.bridge, base.vehicle, args.set)
-        changes: dict[str, object] = {"model": model, "solver": solver, "bridge": bridge,
+        changes: dict[str, Any] = {"model": model, "solver": solver, "bridge": bridge,
                                       "vehicle": vehicle}
         if getattr(args, "speed", None) is not None:
             changes["speed_kmh"] = args.speed

@@ -558,8 +558,9 @@ class SolverSettings:
     """
 
     method: SolverName = "generalized_alpha"
-    step: float | None = None  # s, integration step (dopri5: largest step); None: default
-    output_step: float | None = None  # s, output period; None: 1 ms (or the step if larger)
+    # None resolves in __post_init__, so the attributes are always floats
+    step: float = None  # type: ignore[assignment]  # s, integration step; None: the default
+    output_step: float = None  # type: ignore[assignment]  # s, output period; None: 1 ms
     spectral_radius: float = 0.9  # -, generalized-alpha rho_inf (1: no numerical damping)
     rtol: float = 1e-7  # -, dopri5 relative tolerance
     atol: float = 1e-10  # m, dopri5 absolute tolerance

@@ -283,8 +283,8 @@ def collect(model: Model, *, grid: bool = False) -> SimulationResult:
     message = ""
     lift = np.nonzero(np.min(F, axis=0) < 0.0)[0]
     if len(lift):
-        names = ", ".join(model.contact.wheels.names[i] for i in lift)
-        message = (f"tyre force became tensile ({names} wheel): the linear contact kept the "
+        which = ", ".join(model.contact.wheels.names[i] for i in lift)
+        message = (f"tyre force became tensile ({which} wheel): the linear contact kept the "
                    "wheel on the road; results past lift-off are not physical")
     return SimulationResult(time=t, series=series, units=units, descriptions=desc,
                             spec=run_metadata(spec), message=message)
@@ -337,11 +337,13 @@ def simulate(bridge: BridgeParams | None = None, vehicle: Vehicle | None = None,
         Series ``mid1_mm``... (bridge), ``gc_mm``, ``front_axle_mm``, ``rear_axle_mm``,
         pitches, tyre forces ``F6_kN``..., ``x_front_m``.
     """
-    from .params import Tatra815
+    from .params import Tatra815, bridge_model_from_name
 
-    spec = RunSpec(bridge=bridge or BridgeParams(), model=model, vehicle=vehicle or Tatra815(),
-                   initial_state=initial_state,  # type: ignore[arg-type]
+    if isinstance(solver, str):
+        solver = SolverSettings(method=solver)  # type: ignore[arg-type]
+    spec = RunSpec(bridge=bridge or BridgeParams(), model=bridge_model_from_name(model),
+                   vehicle=vehicle or Tatra815(), initial_state=initial_state,
                    speed_kmh=speed_kmh, x0=x0, t_end=t_end,
-                   solver=solver if solver is not None else SolverSettings(),  # type: ignore
+                   solver=solver if solver is not None else SolverSettings(),
                    road=road or SmoothRoad())
     return solve(build(spec))

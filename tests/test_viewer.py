@@ -116,8 +116,10 @@ CAB_RGB = np.array(graphics.CAB[:3]) * 255
 
 
 def _cab_x(image):
-    """Mean pixel column of the lorry's cab (its red, shaded by the renderer's light), above
-    the road (the OpenGL frame has a red axis in its lower left corner)."""
+    """Mean pixel column of the lorry's cab (its red, shaded by the renderer's light).
+
+    Only above the road: the OpenGL frame has a red axis in its lower left corner.
+    """
     # the upper half: the cab is 1.2-3.2 m above the road (rows 90-120 of 256), the
     # corner axes of the OpenGL frame and the road (row 141) below it
     rgb = image[:image.shape[0] // 2].astype(float)
